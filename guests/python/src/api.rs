@@ -1,0 +1,227 @@
+//! The robot functions a Python script can call, with the paper's names, and their
+//! dispatch to the WIT imports. This table is the one place that lists them.
+
+use monty_types::{ExcType, MontyException, MontyObject};
+
+use crate::convert;
+use crate::mortar::robot::types::ActionError;
+use crate::mortar::robot::{arm, effector, mobility, perception};
+
+/// What kind of value a parameter takes; decides the conversion and the error text.
+#[derive(Clone, Copy)]
+enum Kind {
+    Name,
+    Order,
+    Pose,
+    Position,
+}
+
+/// One robot function as Python sees it.
+struct Function {
+    name: &'static str,
+    params: &'static [(&'static str, Kind)],
+}
+
+const FUNCTIONS: &[Function] = &[
+    Function {
+        name: "get_area_position",
+        params: &[("area_name", Kind::Name)],
+    },
+    Function {
+        name: "get_pick_position",
+        params: &[("object_name", Kind::Name)],
+    },
+    Function {
+        name: "get_place_position",
+        params: &[("assembly_order", Kind::Order), ("object_name", Kind::Name)],
+    },
+    Function {
+        name: "move_to",
+        params: &[("object_position", Kind::Pose)],
+    },
+    Function {
+        name: "move_joints",
+        params: &[("object_position", Kind::Pose)],
+    },
+    Function {
+        name: "go_home",
+        params: &[],
+    },
+    Function {
+        name: "close_gripper",
+        params: &[],
+    },
+    Function {
+        name: "open_gripper",
+        params: &[],
+    },
+    Function {
+        name: "turn_on_suction_pump",
+        params: &[],
+    },
+    Function {
+        name: "turn_off_suction_pump",
+        params: &[],
+    },
+    Function {
+        name: "check_gripper",
+        params: &[],
+    },
+    Function {
+        name: "navigate_to",
+        params: &[("area_position", Kind::Position)],
+    },
+    Function {
+        name: "fly_to",
+        params: &[("area_position", Kind::Position)],
+    },
+];
+
+/// Whether `name` is a robot function.
+pub fn is_robot_function(name: &str) -> bool {
+    FUNCTIONS.iter().any(|function| function.name == name)
+}
+
+/// How a call failed.
+pub enum CallError {
+    /// The robot refused the action, or its arguments were not valid for it.
+    Action(ActionError),
+    /// The call itself is malformed in Python terms (arity, unknown keyword).
+    Python(MontyException),
+}
+
+/// A bound argument, converted to the type its parameter takes.
+enum Arg {
+    Name(String),
+    Order(i64),
+    Pose(crate::mortar::robot::types::Pose),
+    Position(crate::mortar::robot::types::Position),
+}
+
+/// Calls the robot function `name` with Python arguments.
+pub fn call(
+    name: &str,
+    args: &[MontyObject],
+    kwargs: &[(MontyObject, MontyObject)],
+) -> Result<MontyObject, CallError> {
+    let Some(function) = FUNCTIONS.iter().find(|function| function.name == name) else {
+        return Err(CallError::Python(MontyException::new(
+            ExcType::NameError,
+            Some(format!("name '{name}' is not defined")),
+        )));
+    };
+    let values = bind(function, args, kwargs).map_err(CallError::Python)?;
+    let mut converted = Vec::with_capacity(values.len());
+    for ((param, kind), value) in function.params.iter().zip(&values) {
+        let what = format!("argument '{param}'");
+        let arg = match kind {
+            Kind::Name => convert::text(value, &what).map(Arg::Name),
+            Kind::Order => convert::integer(value, &what).map(Arg::Order),
+            Kind::Pose => convert::pose(value).map(Arg::Pose),
+            Kind::Position => convert::position(value).map(Arg::Position),
+        }
+        .map_err(|message| CallError::Action(ActionError::InvalidArgument(message)))?;
+        converted.push(arg);
+    }
+    dispatch(name, &converted).map_err(CallError::Action)
+}
+
+/// Matches positional and keyword arguments to parameters, as Python would.
+fn bind(
+    function: &Function,
+    args: &[MontyObject],
+    kwargs: &[(MontyObject, MontyObject)],
+) -> Result<Vec<MontyObject>, MontyException> {
+    let arity = function.params.len();
+    let type_error = |message: String| MontyException::new(ExcType::TypeError, Some(message));
+    if args.len() > arity {
+        return Err(type_error(format!(
+            "{}() takes {arity} positional argument{} but {} were given",
+            function.name,
+            if arity == 1 { "" } else { "s" },
+            args.len()
+        )));
+    }
+    let mut slots: Vec<Option<MontyObject>> = args.iter().cloned().map(Some).collect();
+    slots.resize(arity, None);
+    for (key, value) in kwargs {
+        let MontyObject::String(key) = key else {
+            return Err(type_error(format!(
+                "{}() keywords must be strings",
+                function.name
+            )));
+        };
+        let Some(index) = function.params.iter().position(|(param, _)| param == key) else {
+            return Err(type_error(format!(
+                "{}() got an unexpected keyword argument '{key}'",
+                function.name
+            )));
+        };
+        if slots[index].is_some() {
+            return Err(type_error(format!(
+                "{}() got multiple values for argument '{key}'",
+                function.name
+            )));
+        }
+        slots[index] = Some(value.clone());
+    }
+    slots
+        .into_iter()
+        .zip(function.params)
+        .map(|(slot, (param, _))| {
+            slot.ok_or_else(|| {
+                type_error(format!(
+                    "{}() missing required argument: '{param}'",
+                    function.name
+                ))
+            })
+        })
+        .collect()
+}
+
+/// Calls the WIT import for `name` with converted arguments.
+fn dispatch(name: &str, args: &[Arg]) -> Result<MontyObject, ActionError> {
+    let none = |result: Result<(), ActionError>| result.map(|()| MontyObject::None);
+    match (name, args) {
+        ("get_area_position", [Arg::Name(area)]) => {
+            perception::get_area_position(area).map(|p| convert::position_to_python(&p))
+        }
+        ("get_pick_position", [Arg::Name(object)]) => {
+            perception::get_pick_position(object).map(|p| convert::pose_to_python(&p))
+        }
+        ("get_place_position", [Arg::Order(order), Arg::Name(object)]) => {
+            perception::get_place_position(*order, object).map(|p| convert::pose_to_python(&p))
+        }
+        ("move_to", [Arg::Pose(pose)]) => none(arm::move_to(*pose)),
+        ("move_joints", [Arg::Pose(pose)]) => none(arm::move_joints(*pose)),
+        ("go_home", []) => none(arm::go_home()),
+        ("close_gripper", []) => none(effector::close_gripper()),
+        ("open_gripper", []) => none(effector::open_gripper()),
+        ("turn_on_suction_pump", []) => none(effector::turn_on_suction_pump()),
+        ("turn_off_suction_pump", []) => none(effector::turn_off_suction_pump()),
+        ("check_gripper", []) => none(effector::check_gripper()),
+        ("navigate_to", [Arg::Position(position)]) => none(mobility::navigate_to(*position)),
+        ("fly_to", [Arg::Position(position)]) => none(mobility::fly_to(*position)),
+        _ => Err(ActionError::InvalidArgument(format!(
+            "{name}(): the interpreter has no binding for these arguments"
+        ))),
+    }
+}
+
+/// The Python exception an action error raises: the type says what went wrong in
+/// Python's terms, the message is the host's.
+pub fn exception_for(function: &str, error: &ActionError) -> MontyException {
+    let (exc_type, case, message) = match error {
+        ActionError::UnknownObject(m) => (ExcType::LookupError, "unknown object", m),
+        ActionError::Unreachable(m) => (ExcType::RuntimeError, "unreachable", m),
+        ActionError::Collision(m) => (ExcType::RuntimeError, "collision", m),
+        ActionError::LimitExceeded(m) => (ExcType::RuntimeError, "limit exceeded", m),
+        ActionError::InvalidArgument(m) => (ExcType::ValueError, "invalid argument", m),
+        ActionError::NotSupported(m) => (ExcType::NotImplementedError, "not supported", m),
+        ActionError::GraspFailed(m) => (ExcType::RuntimeError, "grasp failed", m),
+    };
+    MontyException::new(
+        exc_type,
+        Some(format!("{function} refused ({case}): {message}")),
+    )
+}

@@ -1,0 +1,35 @@
+//! Turning an exception that escaped the script into the WIT `failure` record.
+
+use monty_types::{ExcType, MontyException};
+
+use crate::mortar::robot::script::{Failure, FailureKind};
+
+/// Builds the failure for an uncaught exception. `raised_by_action` tells whether the
+/// exception is the one a refused robot action raised (then the report counts it as
+/// that action's error rather than as a generic runtime error).
+pub fn from_exception(exception: &MontyException, raised_by_action: bool) -> Failure {
+    let kind = if exception.exc_type() == ExcType::SyntaxError {
+        FailureKind::Syntax
+    } else if raised_by_action {
+        FailureKind::Action
+    } else {
+        FailureKind::Runtime
+    };
+    Failure {
+        kind,
+        message: exception.summary(),
+        line: innermost_line(exception),
+        traceback: exception.to_string(),
+        action_error: None,
+    }
+}
+
+/// The line of the innermost frame that has one.
+fn innermost_line(exception: &MontyException) -> Option<u32> {
+    exception
+        .traceback()
+        .iter()
+        .rev()
+        .map(|frame| frame.start.line)
+        .find(|line| *line > 0)
+}

@@ -1,0 +1,28 @@
+//! The Python guest: Monty, a Python interpreter written in Rust, compiled to a Wasm
+//! component. The host hands it a script; every robot function the script calls
+//! suspends the interpreter and becomes a call to a WIT import. Nothing else of the
+//! outside world is reachable: file, environment and clock access raise PermissionError.
+
+// wit-bindgen's generated glue (exports, canonical ABI) is unsafe code; ours is not.
+#![allow(unsafe_code)]
+
+mod api;
+mod convert;
+mod failure;
+mod printer;
+mod runner;
+
+wit_bindgen::generate!({
+    world: "python-interpreter",
+    path: "../../wit",
+});
+
+struct PythonGuest;
+
+impl Guest for PythonGuest {
+    fn run_script(source: String, filename: String) -> Result<(), Failure> {
+        runner::run(source, &filename)
+    }
+}
+
+export!(PythonGuest);

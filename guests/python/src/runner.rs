@@ -1,0 +1,111 @@
+//! Drives one script through Monty: answers each suspension (a robot call, a name
+//! lookup, an OS request) until the script completes or an exception escapes.
+
+use monty::{MontyRun, RunProgress};
+use monty_types::{
+    CompileOptions, ExcType, ExtFunctionResult, MontyException, MontyObject, NameLookupResult,
+    PrintWriter, ResourceLimits, ResourceTracker,
+};
+
+use crate::api::{self, CallError};
+use crate::failure;
+use crate::mortar::robot::script::Failure;
+use crate::mortar::robot::types::ActionError;
+use crate::printer::HostPrinter;
+
+/// Python call depth allowed before RecursionError; the wasm stack limit backs it up.
+const MAX_RECURSION_DEPTH: usize = 200;
+
+/// The last action error handed to the script as an exception, to recognise it if it
+/// escapes uncaught.
+struct LastRefusal {
+    summary: String,
+    error: ActionError,
+}
+
+/// Runs `source` to completion.
+pub fn run(source: String, filename: &str) -> Result<(), Failure> {
+    let mut printer = HostPrinter::default();
+    let mut last_refusal: Option<LastRefusal> = None;
+    let outcome = drive(source, filename, &mut printer, &mut last_refusal);
+    printer.flush();
+    outcome.map_err(|exception| {
+        let summary = exception.summary();
+        let refusal = last_refusal.filter(|refusal| refusal.summary == summary);
+        let mut failure = failure::from_exception(&exception, refusal.is_some());
+        failure.action_error = refusal.map(|refusal| refusal.error);
+        failure
+    })
+}
+
+fn drive(
+    source: String,
+    filename: &str,
+    printer: &mut HostPrinter,
+    last_refusal: &mut Option<LastRefusal>,
+) -> Result<(), MontyException> {
+    let runner = MontyRun::new(source, filename, Vec::new(), CompileOptions::default())?;
+    let limits = ResourceLimits {
+        max_recursion_depth: MAX_RECURSION_DEPTH,
+        // The host counts and caps robot calls; the interpreter need not.
+        max_suspensions: usize::MAX,
+        ..ResourceLimits::default()
+    };
+    let mut progress = runner.start(
+        Vec::new(),
+        ResourceTracker::new(limits),
+        PrintWriter::Callback(printer),
+    )?;
+    loop {
+        progress = match progress {
+            RunProgress::Complete(_) => return Ok(()),
+            RunProgress::NameLookup(lookup) => {
+                let answer = if api::is_robot_function(&lookup.name) {
+                    NameLookupResult::Value(MontyObject::Function {
+                        name: lookup.name.clone(),
+                        docstring: None,
+                    })
+                } else {
+                    NameLookupResult::Undefined
+                };
+                lookup.resume(answer, PrintWriter::Callback(printer))?
+            }
+            RunProgress::FunctionCall(call) => {
+                printer.flush();
+                let result = match api::call(&call.function_name, &call.args, &call.kwargs) {
+                    Ok(value) => ExtFunctionResult::Return(value),
+                    Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
+                    Err(CallError::Action(error)) => {
+                        let exception = api::exception_for(&call.function_name, &error);
+                        *last_refusal = Some(LastRefusal {
+                            summary: exception.summary(),
+                            error,
+                        });
+                        ExtFunctionResult::Error(exception)
+                    }
+                };
+                call.resume(result, PrintWriter::Callback(printer))?
+            }
+            RunProgress::OsCall(call) => {
+                let denied = MontyException::new(
+                    ExcType::PermissionError,
+                    Some(format!(
+                        "{}: robot programs have no file, environment, network or clock access",
+                        call.function_call
+                    )),
+                );
+                call.resume(
+                    ExtFunctionResult::Error(denied),
+                    PrintWriter::Callback(printer),
+                )?
+            }
+            RunProgress::ResolveFutures(pending) => {
+                let unsupported = MontyException::new(
+                    ExcType::RuntimeError,
+                    Some("async robot calls are not supported".to_owned()),
+                );
+                pending.abort(unsupported, PrintWriter::Callback(printer))?
+            }
+        };
+    }
+}

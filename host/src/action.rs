@@ -1,0 +1,127 @@
+//! The actions a program can ask of the robot and the typed refusals, independent of
+//! WIT: api/ translates both ways.
+
+use serde::Serialize;
+
+use crate::geometry::{Pose, Position};
+
+/// One request from a program, named as Python names it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    GetAreaPosition { area: String },
+    GetPickPosition { object: String },
+    GetPlacePosition { order: i64, object: String },
+    MoveTo(Pose),
+    MoveJoints(Pose),
+    GoHome,
+    CloseGripper,
+    OpenGripper,
+    TurnOnSuctionPump,
+    TurnOffSuctionPump,
+    CheckGripper,
+    NavigateTo(Position),
+    FlyTo(Position),
+}
+
+impl Action {
+    /// The paper's (Python) name of the function.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Action::GetAreaPosition { .. } => "get_area_position",
+            Action::GetPickPosition { .. } => "get_pick_position",
+            Action::GetPlacePosition { .. } => "get_place_position",
+            Action::MoveTo(_) => "move_to",
+            Action::MoveJoints(_) => "move_joints",
+            Action::GoHome => "go_home",
+            Action::CloseGripper => "close_gripper",
+            Action::OpenGripper => "open_gripper",
+            Action::TurnOnSuctionPump => "turn_on_suction_pump",
+            Action::TurnOffSuctionPump => "turn_off_suction_pump",
+            Action::CheckGripper => "check_gripper",
+            Action::NavigateTo(_) => "navigate_to",
+            Action::FlyTo(_) => "fly_to",
+        }
+    }
+
+    /// The arguments as JSON, for the trace.
+    pub fn arguments(&self) -> serde_json::Value {
+        use serde_json::json;
+        match self {
+            Action::GetAreaPosition { area } => json!({ "area_name": area }),
+            Action::GetPickPosition { object } => json!({ "object_name": object }),
+            Action::GetPlacePosition { order, object } => {
+                json!({ "assembly_order": order, "object_name": object })
+            }
+            Action::MoveTo(pose) | Action::MoveJoints(pose) => {
+                json!({ "object_position": pose.as_array() })
+            }
+            Action::NavigateTo(p) | Action::FlyTo(p) => json!({ "area_position": p.as_array() }),
+            _ => json!({}),
+        }
+    }
+}
+
+/// What an action returns to the program.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ActionValue {
+    Nothing,
+    Position(Position),
+    Pose(Pose),
+}
+
+/// The cases of the WIT `action-error` variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionErrorKind {
+    UnknownObject,
+    Unreachable,
+    Collision,
+    LimitExceeded,
+    InvalidArgument,
+    NotSupported,
+    GraspFailed,
+}
+
+impl ActionErrorKind {
+    /// Whether the refusal is a wrong action (the call should not have been made at all,
+    /// or not now) rather than a wrong parameter (the call was right, a value was wrong).
+    pub fn is_wrong_action(self) -> bool {
+        matches!(
+            self,
+            ActionErrorKind::NotSupported | ActionErrorKind::GraspFailed
+        )
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            ActionErrorKind::UnknownObject => "unknown object",
+            ActionErrorKind::Unreachable => "unreachable",
+            ActionErrorKind::Collision => "collision",
+            ActionErrorKind::LimitExceeded => "limit exceeded",
+            ActionErrorKind::InvalidArgument => "invalid argument",
+            ActionErrorKind::NotSupported => "not supported",
+            ActionErrorKind::GraspFailed => "grasp failed",
+        }
+    }
+}
+
+/// A refused or failed action, with a message for a person and for the LLM.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, thiserror::Error)]
+#[error("{}: {message}", .kind.describe())]
+pub struct ActionError {
+    pub kind: ActionErrorKind,
+    pub message: String,
+}
+
+impl ActionError {
+    pub fn new(kind: ActionErrorKind, message: impl Into<String>) -> Self {
+        Self {
+            kind,
+            message: message.into(),
+        }
+    }
+
+    pub fn invalid_argument(message: impl Into<String>) -> Self {
+        Self::new(ActionErrorKind::InvalidArgument, message)
+    }
+}

@@ -1,0 +1,40 @@
+//! `mortar:robot/console`: the program's `print` output, kept up to a limit.
+
+use super::ApiHost;
+use crate::sandbox::bindings::mortar::robot::console::Host;
+
+/// Captured output: the first `limit` bytes, and how many more were dropped.
+#[derive(Clone, Debug, Default)]
+pub struct CapturedOutput {
+    pub text: String,
+    pub dropped_bytes: u64,
+    limit: usize,
+}
+
+impl CapturedOutput {
+    pub fn new(limit: usize) -> Self {
+        Self {
+            text: String::new(),
+            dropped_bytes: 0,
+            limit,
+        }
+    }
+
+    fn append(&mut self, text: &str) {
+        let room = self.limit.saturating_sub(self.text.len());
+        // Cut on a character boundary at or below the room left.
+        let mut cut = room.min(text.len());
+        while !text.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        self.text.push_str(&text[..cut]);
+        self.dropped_bytes += (text.len() - cut) as u64;
+    }
+}
+
+impl Host for ApiHost {
+    fn print(&mut self, text: String) -> wasmtime::Result<()> {
+        self.output.append(&text);
+        Ok(())
+    }
+}

@@ -1,0 +1,150 @@
+//! Command-line interface: `mortar run`, `mortar bench`. Exit codes: 0 success, 1 the
+//! program or the task failed, 2 bad input or usage.
+
+mod bench;
+mod summary;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::run::{self, Program};
+use crate::sandbox::{Limits, Sandbox};
+use crate::task::Task;
+
+/// Exit code for a run whose program or task failed.
+const EXIT_FAILED: u8 = 1;
+/// Exit code for bad input or usage.
+const EXIT_BAD_INPUT: u8 = 2;
+
+#[derive(Parser)]
+#[command(
+    name = "mortar",
+    version,
+    about = "A WebAssembly sandbox for LLM-written robot programs"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a program on a task in the sandbox and report what it did.
+    Run(RunArgs),
+    /// Measure cold start, warm instantiation, a host call and a 100-action program.
+    Bench(bench::BenchArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The task file (tasks/*.toml).
+    task: PathBuf,
+    /// The program to run (.py); the task's reference program if omitted.
+    #[arg(long)]
+    program: Option<PathBuf>,
+    /// Write the full JSON report to this file (atomically).
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Print the full JSON report on stdout instead of the summary.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
+}
+
+/// Limits and cache, shared by the commands that run programs.
+#[derive(Args, Clone)]
+pub struct SandboxArgs {
+    /// Fuel (wasm instructions) the program may use.
+    #[arg(long, default_value_t = Limits::default().fuel)]
+    fuel: u64,
+    /// Memory the program may use, MiB.
+    #[arg(long, default_value_t = Limits::default().memory_bytes >> 20)]
+    memory_mib: usize,
+    /// Folder of precompiled components [default: $MORTAR_CACHE_DIR or ~/.cache/mortar].
+    #[arg(long)]
+    cache_dir: Option<PathBuf>,
+    /// Keep compiled components in memory only.
+    #[arg(long, conflicts_with = "cache_dir")]
+    no_cache: bool,
+}
+
+impl SandboxArgs {
+    fn limits(&self) -> Limits {
+        Limits {
+            fuel: self.fuel,
+            memory_bytes: self.memory_mib.saturating_mul(1 << 20),
+            ..Limits::default()
+        }
+    }
+
+    fn cache_dir(&self) -> Option<PathBuf> {
+        if self.no_cache {
+            None
+        } else {
+            self.cache_dir.clone().or_else(Sandbox::default_cache_dir)
+        }
+    }
+}
+
+/// Parses the command line and runs the command.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => run_command(&args),
+        Command::Bench(args) => bench::run(&args),
+    }
+}
+
+fn bad_input(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(EXIT_BAD_INPUT)
+}
+
+fn run_command(args: &RunArgs) -> ExitCode {
+    let task = match Task::load(&args.task) {
+        Ok(task) => task,
+        Err(error) => return bad_input(error),
+    };
+    let program_path = args
+        .program
+        .clone()
+        .unwrap_or_else(|| task.reference_program());
+    let program = match Program::load(&program_path) {
+        Ok(program) => program,
+        Err(error) => return bad_input(error),
+    };
+    let sandbox = match Sandbox::new(args.sandbox.cache_dir()) {
+        Ok(sandbox) => sandbox,
+        Err(error) => return bad_input(format!("internal: {error}")),
+    };
+    let run = match run::run(&sandbox, task, program, args.sandbox.limits()) {
+        Ok(run) => run,
+        Err(error) => return bad_input(format!("internal: {error}")),
+    };
+    let report = run.report();
+    let json = match serde_json::to_string_pretty(&report) {
+        Ok(json) => json + "\n",
+        Err(error) => return bad_input(format!("internal: cannot serialize the report: {error}")),
+    };
+    if let Some(path) = &args.report {
+        if let Err(error) = crate::atomic_write::write(path, json.as_bytes()) {
+            return bad_input(format!(
+                "{}: cannot write the report: {error}",
+                path.display()
+            ));
+        }
+    }
+    if args.json {
+        print!("{json}");
+    } else {
+        print!("{}", summary::render(&report, args.report.as_deref()));
+    }
+    if report.task_met() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_FAILED)
+    }
+}

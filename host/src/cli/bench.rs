@@ -1,0 +1,169 @@
+//! `mortar bench`: cold start, warm instantiation, one host call round trip and a
+//! 100-action program end to end, each over repeated runs (median and spread).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::{EXIT_FAILED, bad_input};
+use crate::run::{self, Program, Run};
+use crate::sandbox::{Limits, Sandbox, SandboxError};
+use crate::task::Task;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// The task whose scene the benchmark programs use.
+    #[arg(long, default_value = "tasks/00-pick-and-place.toml")]
+    task: PathBuf,
+    /// Repetitions of each measurement.
+    #[arg(long, default_value_t = 50)]
+    iterations: usize,
+}
+
+/// Host calls in the round-trip measurement.
+const ROUND_TRIP_CALLS: usize = 1000;
+
+pub fn run(args: &BenchArgs) -> ExitCode {
+    let task = match Task::load(&args.task) {
+        Ok(task) => task,
+        Err(error) => return bad_input(error),
+    };
+    match measure(&task, args.iterations.max(1)) {
+        Ok(lines) => {
+            for line in lines {
+                println!("{line}");
+            }
+            ExitCode::SUCCESS
+        }
+        Err(error) => {
+            eprintln!("error: {error}");
+            ExitCode::from(EXIT_FAILED)
+        }
+    }
+}
+
+fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> {
+    let object = task
+        .file
+        .objects
+        .first()
+        .map_or("brick_1", |o| o.name.as_str())
+        .to_owned();
+    let cache = std::env::temp_dir().join(format!("mortar-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&cache);
+    let mut lines = Vec::new();
+
+    let started = std::time::Instant::now();
+    let cold = Sandbox::new(Some(cache.clone()))?;
+    let first = execute(&cold, task, "pass\n")?;
+    lines.push(format!(
+        "cold start (engine, compile {:.1} MB component, first run): {:.0} ms",
+        crate::sandbox::python_guest_size() as f64 / 1e6,
+        started.elapsed().as_secs_f64() * 1000.0
+    ));
+    lines.push(format!(
+        "  of which compiling: {:.0} ms",
+        first.outcome.timing.load_ms
+    ));
+
+    let started = std::time::Instant::now();
+    let from_disk = Sandbox::new(Some(cache.clone()))?;
+    execute(&from_disk, task, "pass\n")?;
+    lines.push(format!(
+        "second process start (engine, component from the disk cache, first run): {:.0} ms",
+        started.elapsed().as_secs_f64() * 1000.0
+    ));
+    let _ = std::fs::remove_dir_all(&cache);
+
+    let warm = repeat(iterations, || {
+        execute(&cold, task, "pass\n").map(|r| r.outcome.timing.instantiate_ms)
+    })?;
+    lines.push(format!("warm instantiate: {}", describe_ms(&warm)));
+
+    let loop_only = format!("for i in range({ROUND_TRIP_CALLS}):\n    p = [0.0, 0.0, 0.0]\n");
+    let with_calls =
+        format!("for i in range({ROUND_TRIP_CALLS}):\n    p = get_pick_position({object:?})\n");
+    let base = repeat(iterations, || {
+        execute(&cold, task, &loop_only).map(|r| r.outcome.timing.run_ms)
+    })?;
+    let calls = repeat(iterations, || {
+        execute(&cold, task, &with_calls).map(|r| r.outcome.timing.run_ms)
+    })?;
+    let per_call_us = (median(&calls) - median(&base)) * 1000.0 / ROUND_TRIP_CALLS as f64;
+    lines.push(format!(
+        "host call round trip (Python → host → Python): {per_call_us:.2} µs"
+    ));
+
+    let program = hundred_actions(task);
+    let runs = repeat(iterations, || {
+        execute(&cold, task, &program).map(|r| r.total_ms)
+    })?;
+    let check = execute(&cold, task, &program)?;
+    lines.push(format!(
+        "100-action program end to end ({} actions, {:.0} s simulated): {}",
+        check.outcome.api.host_calls(),
+        check.outcome.api.cell.clock_s(),
+        describe_ms(&runs)
+    ));
+    Ok(lines)
+}
+
+/// A program of exactly 100 robot calls: moves up and down over the first piece.
+fn hundred_actions(task: &Task) -> String {
+    let object = task
+        .file
+        .objects
+        .first()
+        .map_or("brick_1", |o| o.name.as_str());
+    format!(
+        "p = get_pick_position({object:?})\n\
+         for i in range(33):\n    move_to([p[0], p[1], p[2] + 0.3, p[3], p[4], p[5]])\n    move_to([p[0], p[1], p[2] + 0.1, p[3], p[4], p[5]])\n    check_gripper()\n"
+    )
+}
+
+fn execute(sandbox: &Sandbox, task: &Task, source: &str) -> Result<Run, SandboxError> {
+    let program = Program {
+        path: PathBuf::from("bench.py"),
+        source: source.to_owned(),
+    };
+    run::run(sandbox, task.clone(), program, Limits::default())
+}
+
+fn repeat(
+    n: usize,
+    mut sample: impl FnMut() -> Result<f64, SandboxError>,
+) -> Result<Vec<f64>, SandboxError> {
+    (0..n).map(|_| sample()).collect()
+}
+
+fn median(samples: &[f64]) -> f64 {
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
+}
+
+fn describe_ms(samples: &[f64]) -> String {
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = |q: f64| {
+        sorted
+            .get(((sorted.len() - 1) as f64 * q) as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let show = |ms: f64| {
+        if ms < 1.0 {
+            format!("{:.1} µs", ms * 1000.0)
+        } else {
+            format!("{ms:.2} ms")
+        }
+    };
+    format!(
+        "median {} (min {}, p90 {}, n = {})",
+        show(at(0.5)),
+        show(at(0.0)),
+        show(at(0.9)),
+        sorted.len()
+    )
+}

@@ -1,0 +1,134 @@
+//! Positions and poses in the world frame (metres, radians), shared by every layer
+//! below the API. They know nothing of WIT or wasmtime.
+
+use serde::{Deserialize, Serialize};
+
+/// Coordinates beyond this magnitude (metres) are refused as malformed: no cell is
+/// that large, and it keeps NaN-free arithmetic far from overflow.
+pub const MAX_COORDINATE_M: f64 = 1000.0;
+
+/// A point in metres.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Position {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+/// A position and a Z-Y-X (yaw, pitch, roll) orientation in radians.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub yaw: f64,
+    pub pitch: f64,
+    pub roll: f64,
+}
+
+impl Position {
+    pub fn new(x: f64, y: f64, z: f64) -> Self {
+        Self { x, y, z }
+    }
+
+    /// Euclidean distance to `other`.
+    pub fn distance(&self, other: &Position) -> f64 {
+        ((self.x - other.x).powi(2) + (self.y - other.y).powi(2) + (self.z - other.z).powi(2))
+            .sqrt()
+    }
+
+    pub fn as_array(&self) -> [f64; 3] {
+        [self.x, self.y, self.z]
+    }
+}
+
+impl Pose {
+    pub fn from_array(v: [f64; 6]) -> Self {
+        Self {
+            x: v[0],
+            y: v[1],
+            z: v[2],
+            yaw: v[3],
+            pitch: v[4],
+            roll: v[5],
+        }
+    }
+
+    pub fn as_array(&self) -> [f64; 6] {
+        [self.x, self.y, self.z, self.yaw, self.pitch, self.roll]
+    }
+
+    pub fn position(&self) -> Position {
+        Position::new(self.x, self.y, self.z)
+    }
+
+    /// The largest difference of the three angles to `other`, each wrapped to [-π, π].
+    pub fn max_angle_difference(&self, other: &Pose) -> f64 {
+        [
+            self.yaw - other.yaw,
+            self.pitch - other.pitch,
+            self.roll - other.roll,
+        ]
+        .into_iter()
+        .map(|d| wrap_angle(d).abs())
+        .fold(0.0, f64::max)
+    }
+
+    /// This pose moved by `dz` metres along the world Z axis.
+    pub fn raised(&self, dz: f64) -> Pose {
+        Pose {
+            z: self.z + dz,
+            ..*self
+        }
+    }
+}
+
+/// An angle wrapped to [-π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let wrapped = angle.rem_euclid(two_pi);
+    if wrapped > std::f64::consts::PI {
+        wrapped - two_pi
+    } else {
+        wrapped
+    }
+}
+
+/// Checks that every value is finite and within [`MAX_COORDINATE_M`]; the error names
+/// the first offending field.
+pub fn check_finite(fields: &[(&str, f64)]) -> Result<(), String> {
+    for (name, value) in fields {
+        if !value.is_finite() {
+            return Err(format!(
+                "{name} is {value}; every value must be a finite number"
+            ));
+        }
+        if value.abs() > MAX_COORDINATE_M {
+            return Err(format!(
+                "{name} = {value:e} is outside ±{MAX_COORDINATE_M} (metres or radians)"
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl Pose {
+    /// Validates the pose's numbers (see [`check_finite`]).
+    pub fn check_finite(&self) -> Result<(), String> {
+        check_finite(&[
+            ("X", self.x),
+            ("Y", self.y),
+            ("Z", self.z),
+            ("Yaw", self.yaw),
+            ("Pitch", self.pitch),
+            ("Roll", self.roll),
+        ])
+    }
+}
+
+impl Position {
+    /// Validates the position's numbers (see [`check_finite`]).
+    pub fn check_finite(&self) -> Result<(), String> {
+        check_finite(&[("X", self.x), ("Y", self.y), ("Z", self.z)])
+    }
+}

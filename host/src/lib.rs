@@ -1,0 +1,22 @@
+//! mortar: a WebAssembly component sandbox for robot programs written by LLMs.
+//!
+//! Data flows one way: a task and its robot are loaded ([`task`], [`robot`]); the
+//! [`sandbox`] runs the program in a Wasm guest; the guest's robot calls arrive in
+//! [`api`], which translates them into [`action::Action`]s for the work [`cell`]: the
+//! [`policy`] checks, the robot plans and times, the world ([`sim`]) moves; the trace
+//! and the final world become the report ([`metrics`]).
+
+pub mod action;
+pub mod api;
+pub mod atomic_write;
+pub mod cell;
+pub mod cli;
+pub mod geometry;
+pub mod load;
+pub mod metrics;
+pub mod policy;
+pub mod robot;
+pub mod run;
+pub mod sandbox;
+pub mod sim;
+pub mod task;

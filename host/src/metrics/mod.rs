@@ -1,0 +1,235 @@
+//! The report: executability, conditions and recall, errors by type, the trace, the
+//! working time and what the run used. Built from the sandbox's outcome and the cell.
+
+use serde::Serialize;
+
+use crate::action::ActionError;
+use crate::cell::Cell;
+use crate::cell::trace::TraceRecord;
+use crate::sandbox::{Ended, FailureKind, Limits, SandboxTiming, ScriptFailure, TrapReport};
+use crate::task::{ConditionCategory, Task, evaluate};
+
+/// The four error types of the paper.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorCategory {
+    Syntax,
+    Runtime,
+    WrongAction,
+    WrongParameter,
+}
+
+/// One error the program made.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ErrorReport {
+    pub category: ErrorCategory,
+    pub message: String,
+    pub line: Option<u32>,
+}
+
+/// One task condition and whether the run met it.
+#[derive(Clone, Debug, Serialize)]
+pub struct ConditionReport {
+    pub id: String,
+    pub description: String,
+    pub category: ConditionCategory,
+    pub met: bool,
+    pub detail: String,
+}
+
+/// How the program ended.
+#[derive(Clone, Debug, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum Termination {
+    Completed,
+    Failed(ScriptFailure),
+    Trapped(TrapReport),
+}
+
+/// Wall-clock timings, kept apart: the only part that may differ between two runs.
+#[derive(Clone, Debug, Serialize)]
+pub struct Timing {
+    #[serde(flatten)]
+    pub sandbox: SandboxTiming,
+    pub total_ms: f64,
+}
+
+/// The full report of one run.
+#[derive(Serialize)]
+pub struct Report<'a> {
+    pub mortar_version: &'static str,
+    pub task: &'a str,
+    pub program: String,
+    pub robot: &'a str,
+    pub executable: bool,
+    pub condition_recall: f64,
+    pub conditions: Vec<ConditionReport>,
+    pub errors: Vec<ErrorReport>,
+    pub termination: Termination,
+    pub trace: Vec<TraceRecord<'a>>,
+    pub working_time_s: f64,
+    pub fuel_consumed: u64,
+    pub host_calls: u64,
+    pub limits: &'a Limits,
+    pub output: &'a str,
+    pub output_dropped_bytes: u64,
+    pub timing: Timing,
+}
+
+impl Report<'_> {
+    /// Whether the task is met: the program ran and every condition holds.
+    pub fn task_met(&self) -> bool {
+        self.executable && self.conditions.iter().all(|c| c.met)
+    }
+}
+
+/// Everything a report is built from.
+pub struct RunFacts<'a> {
+    pub task: &'a Task,
+    pub program: String,
+    pub cell: &'a Cell,
+    pub ended: &'a Ended,
+    pub fuel_consumed: u64,
+    pub host_calls: u64,
+    pub limits: &'a Limits,
+    pub output: &'a str,
+    pub output_dropped_bytes: u64,
+    pub timing: Timing,
+}
+
+/// Evaluates the conditions and classifies the errors.
+pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
+    let RunFacts {
+        task, cell, ended, ..
+    } = facts;
+    let conditions: Vec<ConditionReport> = task
+        .file
+        .conditions
+        .iter()
+        .map(|condition| {
+            let outcome = evaluate(&condition.check, &task.file, cell.trace(), &cell.world);
+            ConditionReport {
+                id: condition.id.clone(),
+                description: condition.description.clone(),
+                category: condition.category,
+                met: outcome.met,
+                detail: outcome.detail,
+            }
+        })
+        .collect();
+    let met = conditions.iter().filter(|c| c.met).count();
+    let condition_recall = if conditions.is_empty() {
+        1.0
+    } else {
+        met as f64 / conditions.len() as f64
+    };
+    let executable = matches!(ended, Ended::Completed);
+    let errors = classify_errors(cell, ended, &conditions);
+    let termination = match ended {
+        Ended::Completed => Termination::Completed,
+        Ended::ScriptFailed(failure) => Termination::Failed(failure.clone()),
+        Ended::Trapped(trap) => Termination::Trapped(trap.clone()),
+    };
+    Report {
+        mortar_version: env!("CARGO_PKG_VERSION"),
+        task: &task.file.id,
+        program: facts.program,
+        robot: &task.robot.robot.name,
+        executable,
+        condition_recall,
+        conditions,
+        errors,
+        termination,
+        trace: cell
+            .trace()
+            .iter()
+            .enumerate()
+            .map(|(i, e)| e.record(i))
+            .collect(),
+        working_time_s: cell.clock_s(),
+        fuel_consumed: facts.fuel_consumed,
+        host_calls: facts.host_calls,
+        limits: facts.limits,
+        output: facts.output,
+        output_dropped_bytes: facts.output_dropped_bytes,
+        timing: facts.timing,
+    }
+}
+
+/// The category of a refused action.
+fn refusal_category(error: &ActionError) -> ErrorCategory {
+    if error.kind.is_wrong_action() {
+        ErrorCategory::WrongAction
+    } else {
+        ErrorCategory::WrongParameter
+    }
+}
+
+/// The errors of a run: every refused action, the way the program ended, and (when
+/// it ran to the end) every unmet condition.
+fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -> Vec<ErrorReport> {
+    let mut errors: Vec<ErrorReport> = cell
+        .trace()
+        .iter()
+        .filter_map(|entry| {
+            entry.outcome.as_ref().err().map(|error| ErrorReport {
+                category: refusal_category(error),
+                message: format!("{}: {error}", entry.action.name()),
+                line: None,
+            })
+        })
+        .collect();
+    match ended {
+        Ended::Completed => {
+            errors.extend(conditions.iter().filter(|c| !c.met).map(|c| ErrorReport {
+                category: match c.category {
+                    ConditionCategory::Action => ErrorCategory::WrongAction,
+                    ConditionCategory::Parameter => ErrorCategory::WrongParameter,
+                },
+                message: format!(
+                    "condition {} not met: {} ({})",
+                    c.id, c.description, c.detail
+                ),
+                line: None,
+            }));
+        }
+        Ended::ScriptFailed(failure) => attach_failure(&mut errors, cell, failure),
+        Ended::Trapped(trap) => errors.push(ErrorReport {
+            category: ErrorCategory::Runtime,
+            message: trap.message.clone(),
+            line: None,
+        }),
+    }
+    errors
+}
+
+/// Adds the failure that ended the script. A refusal that escaped uncaught is the last
+/// refused action of the trace: it gets the line instead of a second entry.
+fn attach_failure(errors: &mut Vec<ErrorReport>, cell: &Cell, failure: &ScriptFailure) {
+    let category = match failure.kind {
+        FailureKind::Syntax => ErrorCategory::Syntax,
+        FailureKind::Runtime => ErrorCategory::Runtime,
+        FailureKind::Action => failure
+            .action_error
+            .as_ref()
+            .map_or(ErrorCategory::Runtime, refusal_category),
+    };
+    if let Some(escaped) = &failure.action_error {
+        let last_refusal = cell
+            .trace()
+            .iter()
+            .rev()
+            .find_map(|e| e.outcome.as_ref().err());
+        if last_refusal == Some(escaped) {
+            if let Some(last) = errors.last_mut() {
+                last.line = failure.line;
+                return;
+            }
+        }
+    }
+    errors.push(ErrorReport {
+        category,
+        message: failure.message.clone(),
+        line: failure.line,
+    });
+}

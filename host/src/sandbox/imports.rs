@@ -1,0 +1,73 @@
+//! Deny by default: a component may import the robot API and the empty WASI that
+//! the host links, nothing else. Checked at load, before anything runs.
+
+use wasmtime::Engine;
+use wasmtime::component::Component;
+
+/// The interfaces of our own package.
+const ROBOT_PACKAGE: &str = "mortar:robot/";
+
+/// WASI interfaces a Rust or C standard library imports even when it does no I/O.
+/// They are linked with an empty context: no environment, arguments or input, output
+/// discarded, seeded random, simulated clocks. Filesystem and sockets are not here.
+const GRANTED_WASI: &[&str] = &[
+    "wasi:cli/environment",
+    "wasi:cli/exit",
+    "wasi:cli/stdin",
+    "wasi:cli/stdout",
+    "wasi:cli/stderr",
+    "wasi:cli/terminal-input",
+    "wasi:cli/terminal-output",
+    "wasi:cli/terminal-stdin",
+    "wasi:cli/terminal-stdout",
+    "wasi:cli/terminal-stderr",
+    "wasi:clocks/monotonic-clock",
+    "wasi:clocks/wall-clock",
+    "wasi:random/random",
+    "wasi:random/insecure",
+    "wasi:random/insecure-seed",
+    "wasi:io/error",
+    "wasi:io/poll",
+    "wasi:io/streams",
+];
+
+/// Whether an import name (`ns:pkg/interface@version`) is granted.
+pub fn is_granted(name: &str) -> bool {
+    if name.starts_with(ROBOT_PACKAGE) {
+        return true;
+    }
+    let unversioned = name.split('@').next().unwrap_or(name);
+    GRANTED_WASI.contains(&unversioned)
+}
+
+/// The component's imports that are not granted, in the order it declares them.
+pub fn refused_imports(engine: &Engine, component: &Component) -> Vec<String> {
+    component
+        .component_type()
+        .imports(engine)
+        .map(|(name, _)| name.to_owned())
+        .filter(|name| !is_granted(name))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_granted;
+
+    #[test]
+    fn the_robot_api_and_quiet_wasi_are_granted() {
+        assert!(is_granted("mortar:robot/arm@0.1.0"));
+        assert!(is_granted("wasi:clocks/monotonic-clock@0.2.6"));
+        assert!(is_granted("wasi:io/streams@0.2.0"));
+    }
+
+    #[test]
+    fn files_sockets_and_unknown_interfaces_are_refused() {
+        assert!(!is_granted("wasi:filesystem/types@0.2.6"));
+        assert!(!is_granted("wasi:filesystem/preopens@0.2.6"));
+        assert!(!is_granted("wasi:sockets/tcp@0.2.6"));
+        assert!(!is_granted("wasi:http/outgoing-handler@0.2.6"));
+        assert!(!is_granted("acme:robot/arm@0.1.0"));
+        assert!(!is_granted("mortar:robotx/arm"));
+    }
+}

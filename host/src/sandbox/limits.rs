@@ -1,0 +1,79 @@
+//! Resource limits of one run, as data, and the store limiter that enforces memory.
+
+use serde::Serialize;
+
+/// What one run may use. Every limit is enforced by wasmtime or by the host, never
+/// left to the guest.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Limits {
+    /// Wasm fuel (about one unit per instruction): the deterministic bound on computation.
+    pub fuel: u64,
+    /// Largest linear memory, bytes.
+    pub memory_bytes: usize,
+    /// Wall-clock backstop, milliseconds, enforced through epoch interruption.
+    pub deadline_ms: u64,
+    /// Most robot API calls one run may make.
+    pub max_host_calls: u64,
+    /// Most bytes of `print` output kept for the report.
+    pub max_output_bytes: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            // `while True: pass` burns this in well under 2 s; a 100-action program uses
+            // a few percent of it.
+            fuel: 5_000_000_000,
+            memory_bytes: 256 << 20,
+            deadline_ms: 20_000,
+            max_host_calls: 10_000,
+            max_output_bytes: 64 << 10,
+        }
+    }
+}
+
+/// Largest wasm stack, bytes; an engine setting, the same for every run.
+pub const WASM_STACK_BYTES: usize = 1 << 20;
+
+/// Most table elements (function references) a guest may have.
+const MAX_TABLE_ELEMENTS: usize = 100_000;
+
+/// Enforces the memory limit and remembers a refused growth, so that the trap that
+/// follows it (an allocation failure aborts the guest) is reported as out of memory.
+pub struct MemoryLimiter {
+    max_bytes: usize,
+    pub refused_growth_to: Option<usize>,
+}
+
+impl MemoryLimiter {
+    pub fn new(max_bytes: usize) -> Self {
+        Self {
+            max_bytes,
+            refused_growth_to: None,
+        }
+    }
+}
+
+impl wasmtime::ResourceLimiter for MemoryLimiter {
+    fn memory_growing(
+        &mut self,
+        _current: usize,
+        desired: usize,
+        _maximum: Option<usize>,
+    ) -> wasmtime::Result<bool> {
+        if desired > self.max_bytes {
+            self.refused_growth_to = Some(desired);
+            return Ok(false);
+        }
+        Ok(true)
+    }
+
+    fn table_growing(
+        &mut self,
+        _current: usize,
+        desired: usize,
+        _maximum: Option<usize>,
+    ) -> wasmtime::Result<bool> {
+        Ok(desired <= MAX_TABLE_ELEMENTS)
+    }
+}

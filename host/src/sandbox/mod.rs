@@ -1,0 +1,259 @@
+//! The sandbox: one wasmtime engine, the compiled-component cache, the limits, and
+//! running a guest to its end — whatever that end is — without harm to the host.
+
+pub mod bindings;
+pub mod cache;
+pub mod imports;
+pub mod limits;
+mod python;
+pub mod trap;
+pub mod wasi;
+
+use std::path::PathBuf;
+use std::sync::{Mutex, PoisonError};
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+use wasmtime::component::{HasSelf, Linker, ResourceTable};
+use wasmtime::{Config, Engine, Store};
+use wasmtime_wasi::{WasiCtx, WasiCtxView, WasiView};
+
+use crate::api::ApiHost;
+pub use cache::CacheSource;
+pub use limits::Limits;
+pub use python::{FailureKind, ScriptFailure};
+pub use trap::{TrapKind, TrapReport};
+
+/// The Python interpreter component, built from guests/python by build.rs.
+const PYTHON_GUEST: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/mortar_python_guest.wasm"));
+
+/// How often the epoch ticks; the deadline is counted in ticks.
+const EPOCH_TICK: Duration = Duration::from_millis(10);
+
+/// The sandbox could not be set up or could not load a component.
+#[derive(Debug, thiserror::Error)]
+pub enum SandboxError {
+    #[error("cannot set up the wasm engine: {0}")]
+    Engine(String),
+    #[error("cannot compile the {what} component: {message}")]
+    Compile { what: String, message: String },
+    #[error("the {what} component imports {}, which mortar does not grant (only the robot API and an empty WASI)", .imports.join(", "))]
+    RefusedImports { what: String, imports: Vec<String> },
+    #[error("cannot link the {what} component: {message}")]
+    Link { what: String, message: String },
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Ended {
+    /// The program ran to its end.
+    Completed,
+    /// The script raised an exception that escaped, or did not parse.
+    ScriptFailed(ScriptFailure),
+    /// A limit or a fault stopped the guest.
+    Trapped(TrapReport),
+}
+
+/// Wall-clock figures of one run; the only part of a report that may differ between runs.
+#[derive(Clone, Debug, Serialize)]
+pub struct SandboxTiming {
+    pub component_source: CacheSource,
+    pub load_ms: f64,
+    pub instantiate_ms: f64,
+    pub run_ms: f64,
+}
+
+/// The result of running a guest: how it ended, what it used, and the robot state it left.
+pub struct RunOutcome {
+    pub ended: Ended,
+    pub fuel_consumed: u64,
+    pub api: ApiHost,
+    pub timing: SandboxTiming,
+}
+
+/// The store's data: the empty WASI context, the limiter, and the robot API host.
+pub struct SessionState {
+    wasi: WasiCtx,
+    table: ResourceTable,
+    limiter: limits::MemoryLimiter,
+    api: ApiHost,
+}
+
+impl WasiView for SessionState {
+    fn ctx(&mut self) -> WasiCtxView<'_> {
+        WasiCtxView {
+            ctx: &mut self.wasi,
+            table: &mut self.table,
+        }
+    }
+}
+
+/// A wasmtime engine configured for deterministic, bounded runs, with its linker and
+/// the Python interpreter ready to instantiate.
+pub struct Sandbox {
+    engine: Engine,
+    linker: Linker<SessionState>,
+    cache: cache::ComponentCache,
+    python: Mutex<Option<(bindings::PythonInterpreterPre<SessionState>, CacheSource)>>,
+}
+
+impl Sandbox {
+    /// Sets up the engine. `cache_dir` holds precompiled components (none: memory only).
+    pub fn new(cache_dir: Option<PathBuf>) -> Result<Self, SandboxError> {
+        let mut config = Config::new();
+        config
+            .wasm_component_model(true)
+            .consume_fuel(true)
+            .epoch_interruption(true)
+            .max_wasm_stack(limits::WASM_STACK_BYTES);
+        let engine = Engine::new(&config).map_err(|e| SandboxError::Engine(e.to_string()))?;
+        start_epoch_ticker(&engine);
+        let mut linker = Linker::new(&engine);
+        let link = |e: wasmtime::Error| SandboxError::Link {
+            what: "robot API".into(),
+            message: e.to_string(),
+        };
+        wasmtime_wasi::p2::add_to_linker_sync(&mut linker).map_err(link)?;
+        bindings::PythonInterpreter::add_to_linker::<SessionState, HasSelf<ApiHost>>(
+            &mut linker,
+            |state| &mut state.api,
+        )
+        .map_err(link)?;
+        Ok(Self {
+            engine,
+            linker,
+            cache: cache::ComponentCache::new(cache_dir),
+            python: Mutex::new(None),
+        })
+    }
+
+    /// The Python interpreter, compiled (or loaded from the cache) on first use.
+    fn python(
+        &self,
+    ) -> Result<(bindings::PythonInterpreterPre<SessionState>, CacheSource), SandboxError> {
+        let mut slot = self.python.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some((pre, _)) = slot.as_ref() {
+            return Ok((pre.clone(), CacheSource::Memory));
+        }
+        let what = "Python interpreter";
+        let (component, source) =
+            self.cache
+                .load(&self.engine, PYTHON_GUEST)
+                .map_err(|e| SandboxError::Compile {
+                    what: what.into(),
+                    message: e.to_string(),
+                })?;
+        let refused = imports::refused_imports(&self.engine, &component);
+        if !refused.is_empty() {
+            return Err(SandboxError::RefusedImports {
+                what: what.into(),
+                imports: refused,
+            });
+        }
+        let link = |e: wasmtime::Error| SandboxError::Link {
+            what: what.into(),
+            message: e.to_string(),
+        };
+        let instance_pre = self.linker.instantiate_pre(&component).map_err(link)?;
+        let pre = bindings::PythonInterpreterPre::new(instance_pre).map_err(link)?;
+        *slot = Some((pre.clone(), source));
+        Ok((pre, source))
+    }
+
+    /// Runs a Python script against `api` under `limits`. Only a broken sandbox is an
+    /// error; every way the script can end is an [`Ended`].
+    pub fn run_python(
+        &self,
+        source: &str,
+        filename: &str,
+        api: ApiHost,
+        limits: &Limits,
+    ) -> Result<RunOutcome, SandboxError> {
+        let load_started = Instant::now();
+        let (pre, component_source) = self.python()?;
+        let load_ms = elapsed_ms(load_started);
+
+        let mut store = self.new_store(api, limits);
+        let instantiate_started = Instant::now();
+        let instance = pre.instantiate(&mut store);
+        let instantiate_ms = elapsed_ms(instantiate_started);
+
+        let run_started = Instant::now();
+        let result =
+            instance.and_then(|instance| instance.call_run_script(&mut store, source, filename));
+        let run_ms = elapsed_ms(run_started);
+
+        let ended = match result {
+            Ok(Ok(())) => Ended::Completed,
+            Ok(Err(failure)) => Ended::ScriptFailed(python::script_failure(failure)),
+            Err(error) => Ended::Trapped(trap::classify(
+                &error,
+                limits,
+                store.data().limiter.refused_growth_to,
+            )),
+        };
+        let fuel_consumed = limits.fuel.saturating_sub(store.get_fuel().unwrap_or(0));
+        let api = store.into_data().api;
+        Ok(RunOutcome {
+            ended,
+            fuel_consumed,
+            api,
+            timing: SandboxTiming {
+                component_source,
+                load_ms,
+                instantiate_ms,
+                run_ms,
+            },
+        })
+    }
+
+    /// A store with fuel, memory limiter and deadline set.
+    fn new_store(&self, api: ApiHost, limits: &Limits) -> Store<SessionState> {
+        let state = SessionState {
+            wasi: wasi::empty_context(api.clock()),
+            table: ResourceTable::new(),
+            limiter: limits::MemoryLimiter::new(limits.memory_bytes),
+            api,
+        };
+        let mut store = Store::new(&self.engine, state);
+        store.limiter(|state| &mut state.limiter);
+        // Fuel is on in the engine config, so setting it cannot fail.
+        let _ = store.set_fuel(limits.fuel);
+        let ticks = limits
+            .deadline_ms
+            .div_ceil(EPOCH_TICK.as_millis().max(1) as u64)
+            .max(1);
+        store.set_epoch_deadline(ticks);
+        store.epoch_deadline_trap();
+        store
+    }
+}
+
+/// Advances the engine's epoch in the background, so that a run past its deadline is
+/// interrupted even if fuel somehow did not stop it.
+fn start_epoch_ticker(engine: &Engine) {
+    let weak = engine.weak();
+    std::thread::spawn(move || {
+        while let Some(engine) = weak.upgrade() {
+            engine.increment_epoch();
+            drop(engine);
+            std::thread::sleep(EPOCH_TICK);
+        }
+    });
+}
+
+fn elapsed_ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1000.0
+}
+
+impl Sandbox {
+    /// The default cache location (see [`cache::ComponentCache::default_directory`]).
+    pub fn default_cache_dir() -> Option<PathBuf> {
+        cache::ComponentCache::default_directory()
+    }
+}
+
+/// Size of the embedded Python interpreter component, bytes.
+pub fn python_guest_size() -> usize {
+    PYTHON_GUEST.len()
+}

@@ -1,0 +1,41 @@
+//! The Python guest's `failure` record, translated out of WIT.
+
+use serde::Serialize;
+
+use crate::action::ActionError;
+use crate::api;
+use crate::sandbox::bindings::mortar::robot::script;
+
+/// The broad kind of a script failure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    Syntax,
+    Runtime,
+    Action,
+}
+
+/// An exception that escaped the script, with its place.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScriptFailure {
+    pub kind: FailureKind,
+    pub message: String,
+    pub line: Option<u32>,
+    pub traceback: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub action_error: Option<ActionError>,
+}
+
+pub fn script_failure(failure: script::Failure) -> ScriptFailure {
+    ScriptFailure {
+        kind: match failure.kind {
+            script::FailureKind::Syntax => FailureKind::Syntax,
+            script::FailureKind::Runtime => FailureKind::Runtime,
+            script::FailureKind::Action => FailureKind::Action,
+        },
+        message: failure.message,
+        line: failure.line,
+        traceback: failure.traceback,
+        action_error: failure.action_error.map(api::from_wit_error),
+    }
+}

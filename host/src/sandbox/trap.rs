@@ -1,0 +1,83 @@
+//! Why a guest stopped abnormally, in words a user understands.
+
+use serde::Serialize;
+use wasmtime::Trap;
+
+use crate::sandbox::limits::Limits;
+
+/// The host refused a robot call because the run made too many.
+#[derive(Debug, thiserror::Error)]
+#[error("the program made more than {0} robot API calls")]
+pub struct HostCallLimitExceeded(pub u64);
+
+/// The classes of abnormal ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrapKind {
+    OutOfFuel,
+    OutOfMemory,
+    StackOverflow,
+    Deadline,
+    HostCallLimit,
+    GuestPanic,
+    Other,
+}
+
+/// A classified trap.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct TrapReport {
+    pub kind: TrapKind,
+    pub message: String,
+}
+
+/// Classifies the error a guest call returned. `memory_refused_at` is the size of a
+/// memory growth the limiter refused during the run, if any.
+pub fn classify(
+    error: &wasmtime::Error,
+    limits: &Limits,
+    memory_refused_at: Option<usize>,
+) -> TrapReport {
+    if let Some(limit) = error.downcast_ref::<HostCallLimitExceeded>() {
+        return report(
+            TrapKind::HostCallLimit,
+            format!("{limit}; the run was stopped"),
+        );
+    }
+    let trap = error.downcast_ref::<Trap>().copied();
+    let mib = |bytes: usize| bytes as f64 / f64::from(1 << 20);
+    match (trap, memory_refused_at) {
+        (Some(Trap::OutOfFuel), _) => report(
+            TrapKind::OutOfFuel,
+            format!(
+                "the program ran out of fuel: it used up its budget of {} instructions (an endless loop, or far too much computation)",
+                limits.fuel
+            ),
+        ),
+        (Some(Trap::Interrupt), _) => report(
+            TrapKind::Deadline,
+            format!("the program passed the wall-clock deadline of {} ms", limits.deadline_ms),
+        ),
+        (Some(Trap::StackOverflow), _) => report(
+            TrapKind::StackOverflow,
+            "the program overflowed the interpreter's stack (recursion or nesting too deep)".to_owned(),
+        ),
+        (_, Some(requested)) => report(
+            TrapKind::OutOfMemory,
+            format!(
+                "the program ran out of memory: it needed {:.0} MiB, the limit is {:.0} MiB",
+                mib(requested),
+                mib(limits.memory_bytes)
+            ),
+        ),
+        (Some(Trap::UnreachableCodeReached), None) => report(
+            TrapKind::GuestPanic,
+            "the interpreter aborted (a guest panic); this is a bug in the guest, not in the program".to_owned(),
+        ),
+        (Some(other), None) => report(TrapKind::Other, format!("the guest trapped: {other}")),
+        (None, None) => report(TrapKind::Other, format!("the guest failed: {error:#}")),
+    }
+}
+
+fn report(kind: TrapKind, message: String) -> TrapReport {
+    TrapReport { kind, message }
+}

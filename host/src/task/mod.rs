@@ -1,0 +1,50 @@
+//! Task files (tasks/*.toml): the scene, the materials, the target structure, the
+//! prompt texts and the conditions, all as data.
+
+mod conditions;
+mod schema;
+
+pub use conditions::{ConditionCheck, ConditionOutcome, evaluate};
+pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Target, TaskFile};
+
+use std::path::{Path, PathBuf};
+
+use crate::load::{self, LoadError};
+use crate::robot::RobotDescription;
+
+/// A task file with its robot loaded and every cross-reference checked.
+#[derive(Clone, Debug)]
+pub struct Task {
+    pub path: PathBuf,
+    pub file: TaskFile,
+    pub robot: RobotDescription,
+}
+
+impl Task {
+    /// Loads a task file and the robot file it names (relative to the task file).
+    pub fn load(path: &Path) -> Result<Self, LoadError> {
+        let file: TaskFile = load::toml_file(path)?;
+        file.validate()
+            .map_err(|(field, problem)| LoadError::Invalid {
+                path: path.to_path_buf(),
+                field,
+                problem,
+            })?;
+        let robot = RobotDescription::load(&relative_to(path, &file.robot))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            file,
+            robot,
+        })
+    }
+
+    /// The reference program's path (relative to the task file).
+    pub fn reference_program(&self) -> PathBuf {
+        relative_to(&self.path, &self.file.reference_program)
+    }
+}
+
+/// `name` resolved against the folder of `file`.
+fn relative_to(file: &Path, name: &str) -> PathBuf {
+    file.parent().unwrap_or(Path::new(".")).join(name)
+}

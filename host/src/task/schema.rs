@@ -1,0 +1,177 @@
+//! The shape of a task file, with validation of what serde cannot check.
+
+use std::collections::HashSet;
+
+use serde::{Deserialize, Serialize};
+
+use crate::robot::EffectorKind;
+use crate::task::conditions::ConditionCheck;
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskFile {
+    /// Short identifier, e.g. "01-brick-wall".
+    pub id: String,
+    pub title: String,
+    /// The robot file, relative to the task file.
+    pub robot: String,
+    /// The reference program, relative to the task file.
+    pub reference_program: String,
+    /// The natural-language task description used in prompts.
+    pub description: String,
+    /// The Chain of Action: the steps in order, used in prompts.
+    pub chain_of_action: Vec<String>,
+    #[serde(default)]
+    pub areas: Vec<Area>,
+    pub materials: Vec<Material>,
+    pub objects: Vec<ObjectSpec>,
+    pub targets: Vec<Target>,
+    pub conditions: Vec<Condition>,
+}
+
+/// A named region: storage, assembly plane.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Area {
+    pub name: String,
+    /// Centre of the area's top surface, metres.
+    pub center: [f64; 3],
+    /// Extent along X, Y, Z, metres.
+    pub size: [f64; 3],
+}
+
+/// A kind of piece.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub kind: String,
+    /// Box extent along the piece's own X, Y, Z, metres.
+    pub size: [f64; 3],
+    pub mass_kg: f64,
+    /// The effector that can hold it.
+    pub held_by: EffectorKind,
+}
+
+/// One piece in storage.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    pub name: String,
+    pub kind: String,
+    /// Pose of the piece's centre [X, Y, Z, Yaw, Pitch, Roll].
+    pub pose: [f64; 6],
+}
+
+/// Where a piece goes in the finished structure, and when.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// 1 for the first piece placed.
+    pub order: i64,
+    pub object: String,
+    pub pose: [f64; 6],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConditionCategory {
+    /// What is done and in what order.
+    Action,
+    /// Values: heights, positions, speeds, angles.
+    Parameter,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Condition {
+    pub id: String,
+    pub description: String,
+    pub category: ConditionCategory,
+    pub check: ConditionCheck,
+}
+
+impl TaskFile {
+    /// Checks what serde cannot: unique names, references that exist, finite numbers.
+    /// The error is (field, problem).
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let mut kinds = HashSet::new();
+        for (i, material) in self.materials.iter().enumerate() {
+            if !kinds.insert(material.kind.as_str()) {
+                return Err((
+                    format!("materials[{i}].kind"),
+                    format!("`{}` appears twice", material.kind),
+                ));
+            }
+            if !(material.size.iter().all(|v| v.is_finite() && *v > 0.0)
+                && material.mass_kg.is_finite()
+                && material.mass_kg > 0.0)
+            {
+                return Err((
+                    format!("materials[{i}]"),
+                    "size and mass_kg must be positive".to_owned(),
+                ));
+            }
+        }
+        let mut names = HashSet::new();
+        for (i, object) in self.objects.iter().enumerate() {
+            if !names.insert(object.name.as_str()) {
+                return Err((
+                    format!("objects[{i}].name"),
+                    format!("`{}` appears twice", object.name),
+                ));
+            }
+            if !kinds.contains(object.kind.as_str()) {
+                return Err((
+                    format!("objects[{i}].kind"),
+                    format!("`{}` is not a kind listed in [[materials]]", object.kind),
+                ));
+            }
+            finite(&format!("objects[{i}].pose"), &object.pose)?;
+        }
+        for (i, area) in self.areas.iter().enumerate() {
+            finite(&format!("areas[{i}].center"), &area.center)?;
+            finite(&format!("areas[{i}].size"), &area.size)?;
+        }
+        let mut orders = HashSet::new();
+        for (i, target) in self.targets.iter().enumerate() {
+            if !names.contains(target.object.as_str()) {
+                return Err((
+                    format!("targets[{i}].object"),
+                    format!("`{}` is not an object listed in [[objects]]", target.object),
+                ));
+            }
+            if !orders.insert(target.order) {
+                return Err((
+                    format!("targets[{i}].order"),
+                    format!("order {} appears twice", target.order),
+                ));
+            }
+            finite(&format!("targets[{i}].pose"), &target.pose)?;
+        }
+        let mut ids = HashSet::new();
+        for (i, condition) in self.conditions.iter().enumerate() {
+            if !ids.insert(condition.id.as_str()) {
+                return Err((
+                    format!("conditions[{i}].id"),
+                    format!("`{}` appears twice", condition.id),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The material of an object.
+    pub fn material_of(&self, object: &ObjectSpec) -> Option<&Material> {
+        self.materials
+            .iter()
+            .find(|material| material.kind == object.kind)
+    }
+}
+
+fn finite(field: &str, values: &[f64]) -> Result<(), (String, String)> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err((field.to_owned(), "must hold finite numbers".to_owned()))
+    }
+}
