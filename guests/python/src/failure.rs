@@ -17,7 +17,7 @@ pub fn from_exception(exception: &MontyException, raised_by_action: bool) -> Fai
     };
     Failure {
         kind,
-        message: exception.summary(),
+        message: explain(exception),
         line: innermost_line(exception),
         traceback: exception.to_string(),
         action_error: None,
@@ -32,4 +32,19 @@ fn innermost_line(exception: &MontyException) -> Option<u32> {
         .rev()
         .map(|frame| frame.start.line)
         .find(|line| *line > 0)
+}
+
+/// The exception's summary, with a note where wasm32's limits explain it: a size
+/// that does not fit a 32-bit index is beyond what the sandbox's memory can hold.
+fn explain(exception: &MontyException) -> String {
+    let summary = exception.summary();
+    let oversized = exception.exc_type() == ExcType::OverflowError
+        && exception
+            .message()
+            .is_some_and(|m| m.contains("index-sized integer"));
+    if oversized {
+        format!("{summary} (the size asked for is beyond the sandbox's memory)")
+    } else {
+        summary
+    }
 }

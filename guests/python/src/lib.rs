@@ -20,8 +20,8 @@ wit_bindgen::generate!({
 struct PythonGuest;
 
 impl Guest for PythonGuest {
-    fn run_script(source: String, filename: String) -> Result<(), Failure> {
-        runner::run(source, &filename)
+    fn run_script(source: String, filename: String, limits: ScriptLimits) -> Result<(), Failure> {
+        runner::run(source, &filename, &limits)
     }
 }
 

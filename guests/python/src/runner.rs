@@ -9,12 +9,9 @@ use monty_types::{
 
 use crate::api::{self, CallError};
 use crate::failure;
-use crate::mortar::robot::script::Failure;
+use crate::mortar::robot::script::{Failure, ScriptLimits};
 use crate::mortar::robot::types::ActionError;
 use crate::printer::HostPrinter;
-
-/// Python call depth allowed before RecursionError; the wasm stack limit backs it up.
-const MAX_RECURSION_DEPTH: usize = 200;
 
 /// The last action error handed to the script as an exception, to recognise it if it
 /// escapes uncaught.
@@ -24,10 +21,10 @@ struct LastRefusal {
 }
 
 /// Runs `source` to completion.
-pub fn run(source: String, filename: &str) -> Result<(), Failure> {
+pub fn run(source: String, filename: &str, limits: &ScriptLimits) -> Result<(), Failure> {
     let mut printer = HostPrinter::default();
     let mut last_refusal: Option<LastRefusal> = None;
-    let outcome = drive(source, filename, &mut printer, &mut last_refusal);
+    let outcome = drive(source, filename, limits, &mut printer, &mut last_refusal);
     printer.flush();
     outcome.map_err(|exception| {
         let summary = exception.summary();
@@ -41,12 +38,16 @@ pub fn run(source: String, filename: &str) -> Result<(), Failure> {
 fn drive(
     source: String,
     filename: &str,
+    script_limits: &ScriptLimits,
     printer: &mut HostPrinter,
     last_refusal: &mut Option<LastRefusal>,
 ) -> Result<(), MontyException> {
     let runner = MontyRun::new(source, filename, Vec::new(), CompileOptions::default())?;
     let limits = ResourceLimits {
-        max_recursion_depth: MAX_RECURSION_DEPTH,
+        // Without monty's allocator this bounds up-front allocations (`[0] * 10**9`);
+        // the host's memory limit bounds everything.
+        max_memory: usize::try_from(script_limits.memory_bytes).ok(),
+        max_recursion_depth: script_limits.max_recursion_depth as usize,
         // The host counts and caps robot calls; the interpreter need not.
         max_suspensions: usize::MAX,
         ..ResourceLimits::default()

@@ -16,6 +16,8 @@ pub struct Limits {
     pub max_host_calls: u64,
     /// Most bytes of `print` output kept for the report.
     pub max_output_bytes: usize,
+    /// Deepest Python call stack before RecursionError (the wasm stack limit backs it).
+    pub max_recursion_depth: u32,
 }
 
 impl Default for Limits {
@@ -28,6 +30,7 @@ impl Default for Limits {
             deadline_ms: 20_000,
             max_host_calls: 10_000,
             max_output_bytes: 64 << 10,
+            max_recursion_depth: 200,
         }
     }
 }

@@ -14,7 +14,7 @@ use std::sync::{Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use serde::Serialize;
-use wasmtime::component::{HasSelf, Linker, ResourceTable};
+use wasmtime::component::{Component, HasSelf, Linker, ResourceTable};
 use wasmtime::{Config, Engine, Store};
 use wasmtime_wasi::{WasiCtx, WasiCtxView, WasiView};
 
@@ -127,6 +127,30 @@ impl Sandbox {
         })
     }
 
+    /// Compiles (or loads from the cache) a component and checks that it imports only
+    /// what mortar grants. `what` names it in errors.
+    pub fn load_component(
+        &self,
+        what: &str,
+        wasm: &[u8],
+    ) -> Result<(Component, CacheSource), SandboxError> {
+        let (component, source) =
+            self.cache
+                .load(&self.engine, wasm)
+                .map_err(|e| SandboxError::Compile {
+                    what: what.into(),
+                    message: format!("{e:#}"),
+                })?;
+        let refused = imports::refused_imports(&self.engine, &component);
+        if !refused.is_empty() {
+            return Err(SandboxError::RefusedImports {
+                what: what.into(),
+                imports: refused,
+            });
+        }
+        Ok((component, source))
+    }
+
     /// The Python interpreter, compiled (or loaded from the cache) on first use.
     fn python(
         &self,
@@ -136,20 +160,7 @@ impl Sandbox {
             return Ok((pre.clone(), CacheSource::Memory));
         }
         let what = "Python interpreter";
-        let (component, source) =
-            self.cache
-                .load(&self.engine, PYTHON_GUEST)
-                .map_err(|e| SandboxError::Compile {
-                    what: what.into(),
-                    message: e.to_string(),
-                })?;
-        let refused = imports::refused_imports(&self.engine, &component);
-        if !refused.is_empty() {
-            return Err(SandboxError::RefusedImports {
-                what: what.into(),
-                imports: refused,
-            });
-        }
+        let (component, source) = self.load_component(what, PYTHON_GUEST)?;
         let link = |e: wasmtime::Error| SandboxError::Link {
             what: what.into(),
             message: e.to_string(),
@@ -179,8 +190,13 @@ impl Sandbox {
         let instantiate_ms = elapsed_ms(instantiate_started);
 
         let run_started = Instant::now();
-        let result =
-            instance.and_then(|instance| instance.call_run_script(&mut store, source, filename));
+        let script_limits = bindings::mortar::robot::script::ScriptLimits {
+            memory_bytes: limits.memory_bytes as u64,
+            max_recursion_depth: limits.max_recursion_depth,
+        };
+        let result = instance.and_then(|instance| {
+            instance.call_run_script(&mut store, source, filename, script_limits)
+        });
         let run_ms = elapsed_ms(run_started);
 
         let ended = match result {

@@ -64,9 +64,9 @@ pub fn classify(
         (_, Some(requested)) => report(
             TrapKind::OutOfMemory,
             format!(
-                "the program ran out of memory: it needed {:.0} MiB, the limit is {:.0} MiB",
-                mib(requested),
-                mib(limits.memory_bytes)
+                "the program ran out of memory: the limit is {:.0} MiB and a growth to {:.1} MiB was refused",
+                mib(limits.memory_bytes),
+                mib(requested)
             ),
         ),
         (Some(Trap::UnreachableCodeReached), None) => report(

@@ -1,0 +1,82 @@
+//! Shared by the integration tests: one sandbox per test process (the component is
+//! compiled once, then read from a disk cache shared by all test binaries), the smoke
+//! task, and helpers to run a Python source and read its report as JSON.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use mortar::run::{self, Program, Run};
+use mortar::sandbox::{Limits, Sandbox};
+use mortar::task::Task;
+use serde_json::Value;
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The smoke task: three bricks onto a plinth.
+pub fn smoke_task_path() -> PathBuf {
+    root().join("tasks/00-pick-and-place.toml")
+}
+
+pub fn smoke_task() -> Task {
+    Task::load(&smoke_task_path()).expect("the smoke task loads")
+}
+
+/// The component cache shared by every test binary of this build.
+pub fn cache_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("component-cache")
+}
+
+pub fn sandbox() -> &'static Sandbox {
+    static SANDBOX: OnceLock<Sandbox> = OnceLock::new();
+    SANDBOX.get_or_init(|| Sandbox::new(Some(cache_dir())).expect("the sandbox starts"))
+}
+
+/// Runs `source` on the smoke task with `limits`.
+pub fn run_with(source: &str, limits: Limits) -> Run {
+    let program = Program {
+        path: PathBuf::from("program.py"),
+        source: source.to_owned(),
+    };
+    run::run(sandbox(), smoke_task(), program, limits).expect("the sandbox runs the program")
+}
+
+/// Runs `source` on the smoke task with default limits and returns the report as JSON.
+pub fn report_of(source: &str) -> Value {
+    report_json(&run_with(source, Limits::default()))
+}
+
+pub fn report_json(run: &Run) -> Value {
+    serde_json::to_value(run.report()).expect("the report serializes")
+}
+
+/// The report's errors as (category, line, message).
+pub fn errors(report: &Value) -> Vec<(String, Option<u64>, String)> {
+    report["errors"]
+        .as_array()
+        .map(|errors| {
+            errors
+                .iter()
+                .map(|e| {
+                    (
+                        e["category"].as_str().unwrap_or_default().to_owned(),
+                        e["line"].as_u64(),
+                        e["message"].as_str().unwrap_or_default().to_owned(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The report with its wall-clock `timing` removed: what must be identical between runs.
+pub fn without_timing(mut report: Value) -> Value {
+    if let Some(object) = report.as_object_mut() {
+        object.remove("timing");
+    }
+    report
+}
