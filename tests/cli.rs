@@ -1,6 +1,8 @@
 //! The `mortar` command as a user runs it: exit codes, messages that name the file,
 //! line and field, the JSON report on stdout and written atomically to a file.
 
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 mod common;
 
 use std::path::{Path, PathBuf};

@@ -1,6 +1,8 @@
 //! The Python guest as a program author meets it: the robot API by the paper's names,
 //! poses as lists, errors with lines, captured output, and no way out of the sandbox.
 
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 mod common;
 
 use common::{errors, report_of};

@@ -1,6 +1,8 @@
 //! Adversarial programs: every limit ends the run as a classified runtime error, the
 //! host survives, and the report is still written.
 
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 mod common;
 
 use common::{errors, report_json, run_with};
@@ -123,11 +125,10 @@ fn a_component_that_imports_the_filesystem_is_refused_naming_the_import() {
         )"#,
     )
     .unwrap();
-    let error = common::sandbox()
-        .load_component("test", &wasm)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(error) = common::sandbox().load_component("test", &wasm) else {
+        panic!("a component importing wasi:filesystem was accepted");
+    };
+    let error = error.to_string();
     assert!(
         error.contains("wasi:filesystem/types@0.2.6, wasi:sockets/tcp@0.2.6"),
         "{error}"

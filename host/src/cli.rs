@@ -129,13 +129,10 @@ fn run_command(args: &RunArgs) -> ExitCode {
         Ok(json) => json + "\n",
         Err(error) => return bad_input(format!("internal: cannot serialize the report: {error}")),
     };
-    if let Some(path) = &args.report {
-        if let Err(error) = crate::atomic_write::write(path, json.as_bytes()) {
-            return bad_input(format!(
-                "{}: cannot write the report: {error}",
-                path.display()
-            ));
-        }
+    if let Some(path) = &args.report
+        && let Err(error) = crate::atomic_write::write(path, json.as_bytes())
+    {
+        return bad_input(format!("{}: cannot write the report: {error}", path.display()));
     }
     if args.json {
         print!("{json}");

@@ -71,7 +71,7 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> 
     let from_disk = Sandbox::new(Some(cache.clone()))?;
     execute(&from_disk, task, "pass\n")?;
     lines.push(format!(
-        "second process start (engine, component from the disk cache, first run): {:.0} ms",
+        "warm start (new engine, component read from the disk cache, first run): {:.0} ms",
         started.elapsed().as_secs_f64() * 1000.0
     ));
     let _ = std::fs::remove_dir_all(&cache);

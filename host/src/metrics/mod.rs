@@ -220,11 +220,11 @@ fn attach_failure(errors: &mut Vec<ErrorReport>, cell: &Cell, failure: &ScriptFa
             .iter()
             .rev()
             .find_map(|e| e.outcome.as_ref().err());
-        if last_refusal == Some(escaped) {
-            if let Some(last) = errors.last_mut() {
-                last.line = failure.line;
-                return;
-            }
+        if last_refusal == Some(escaped)
+            && let Some(last) = errors.last_mut()
+        {
+            last.line = failure.line;
+            return;
         }
     }
     errors.push(ErrorReport {
