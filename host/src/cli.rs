@@ -132,7 +132,10 @@ fn run_command(args: &RunArgs) -> ExitCode {
     if let Some(path) = &args.report
         && let Err(error) = crate::atomic_write::write(path, json.as_bytes())
     {
-        return bad_input(format!("{}: cannot write the report: {error}", path.display()));
+        return bad_input(format!(
+            "{}: cannot write the report: {error}",
+            path.display()
+        ));
     }
     if args.json {
         print!("{json}");
