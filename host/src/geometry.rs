@@ -132,3 +132,48 @@ impl Position {
         check_finite(&[("X", self.x), ("Y", self.y), ("Z", self.z)])
     }
 }
+
+/// Vector, rotation and rigid-transform types (glam, as rapier and parry use them).
+pub use rapier3d_f64::glamx::{DMat3 as Mat3, DQuat as Quat, DVec3 as Vec3, EulerRot};
+pub use rapier3d_f64::math::Pose as Transform;
+
+impl Position {
+    pub fn to_vec(&self) -> Vec3 {
+        Vec3::new(self.x, self.y, self.z)
+    }
+
+    pub fn from_vec(v: Vec3) -> Self {
+        Self::new(v.x, v.y, v.z)
+    }
+}
+
+impl Pose {
+    /// The rotation of the pose's frame: Rz(yaw)·Ry(pitch)·Rx(roll).
+    pub fn rotation(&self) -> Quat {
+        Quat::from_euler(EulerRot::ZYX, self.yaw, self.pitch, self.roll)
+    }
+
+    /// The pose as a rigid transform.
+    pub fn transform(&self) -> Transform {
+        Transform::from_parts(self.position().to_vec(), self.rotation())
+    }
+
+    /// The pose of a rigid transform.
+    pub fn from_transform(transform: &Transform) -> Self {
+        let (yaw, pitch, roll) = transform.rotation.to_euler(EulerRot::ZYX);
+        let t = transform.translation;
+        Self {
+            x: t.x,
+            y: t.y,
+            z: t.z,
+            yaw,
+            pitch,
+            roll,
+        }
+    }
+
+    /// The angle between this pose's orientation and `other`'s, radians.
+    pub fn rotation_angle_to(&self, other: &Pose) -> f64 {
+        self.rotation().angle_between(other.rotation())
+    }
+}

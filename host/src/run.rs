@@ -99,7 +99,8 @@ pub fn run(
         limits.max_host_calls,
         limits.max_output_bytes,
     );
-    let outcome = sandbox.run_python(&program.source, &program.filename(), api, &limits)?;
+    let mut outcome = sandbox.run_python(&program.source, &program.filename(), api, &limits)?;
+    outcome.api.cell.finish();
     let total_ms = started.elapsed().as_secs_f64() * 1000.0;
     Ok(Run {
         task,

@@ -1,8 +1,10 @@
-//! The action trace: every call a program made, its outcome and its simulated timing.
+//! The action trace: every call a program made, its outcome, the tool's pose before
+//! and after, and its simulated time and energy.
 
 use serde::Serialize;
 
 use crate::action::{Action, ActionError};
+use crate::geometry::Pose;
 
 /// What an action changed in the world, for the condition checkers.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -19,10 +21,26 @@ pub struct TraceEntry {
     pub action: Action,
     pub outcome: Result<(), ActionError>,
     pub effect: Option<Effect>,
+    /// Tool pose before and after the action.
+    pub tool_before: Pose,
+    pub tool_after: Pose,
     /// Simulated start time, seconds.
     pub start_s: f64,
     /// Simulated duration, seconds.
     pub duration_s: f64,
+    /// Energy drawn by the robot during the action, joules.
+    pub energy_j: f64,
+}
+
+impl TraceEntry {
+    /// Whether this is a motion of the tool that happened.
+    pub fn is_motion(&self) -> bool {
+        self.outcome.is_ok()
+            && matches!(
+                self.action,
+                Action::MoveTo(_) | Action::MoveJoints(_) | Action::GoHome
+            )
+    }
 }
 
 /// The trace entry as the report shows it.
@@ -36,8 +54,15 @@ pub struct TraceRecord<'a> {
     pub error: Option<&'a ActionError>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub effect: Option<&'a Effect>,
+    pub tool_after: [f64; 6],
     pub start_s: f64,
     pub duration_s: f64,
+    pub energy_j: f64,
+}
+
+/// Rounds to a micrometre / microradian so the report reads well and stays exact.
+fn rounded(pose: &Pose) -> [f64; 6] {
+    pose.as_array().map(|v| (v * 1e6).round() / 1e6)
 }
 
 impl TraceEntry {
@@ -53,8 +78,10 @@ impl TraceEntry {
             },
             error: self.outcome.as_ref().err(),
             effect: self.effect.as_ref(),
+            tool_after: rounded(&self.tool_after),
             start_s: self.start_s,
             duration_s: self.duration_s,
+            energy_j: self.energy_j,
         }
     }
 }

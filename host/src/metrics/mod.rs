@@ -1,6 +1,8 @@
 //! The report: executability, conditions and recall, errors by type, the trace, the
 //! working time and what the run used. Built from the sandbox's outcome and the cell.
 
+pub mod performance;
+
 use serde::Serialize;
 
 use crate::action::ActionError;
@@ -35,6 +37,9 @@ pub struct ConditionReport {
     pub category: ConditionCategory,
     pub met: bool,
     pub detail: String,
+    /// Whether a failure repeats refusals already counted as errors.
+    #[serde(skip)]
+    mirrors_refusals: bool,
 }
 
 /// How the program ended.
@@ -68,6 +73,9 @@ pub struct Report<'a> {
     pub termination: Termination,
     pub trace: Vec<TraceRecord<'a>>,
     pub working_time_s: f64,
+    pub energy_j: f64,
+    pub construction_efficiency: f64,
+    pub position_error_mm: Option<performance::PositionError>,
     pub fuel_consumed: u64,
     pub host_calls: u64,
     pub limits: &'a Limits,
@@ -107,13 +115,14 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
         .conditions
         .iter()
         .map(|condition| {
-            let outcome = evaluate(&condition.check, &task.file, cell.trace(), &cell.world);
+            let outcome = evaluate(&condition.check, &task.file, cell);
             ConditionReport {
                 id: condition.id.clone(),
                 description: condition.description.clone(),
                 category: condition.category,
                 met: outcome.met,
                 detail: outcome.detail,
+                mirrors_refusals: condition.check.mirrors_refusals(),
             }
         })
         .collect();
@@ -147,6 +156,9 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
             .map(|(i, e)| e.record(i))
             .collect(),
         working_time_s: cell.clock_s(),
+        energy_j: performance::energy_j(cell),
+        construction_efficiency: performance::construction_efficiency(task, cell),
+        position_error_mm: performance::position_error_mm(task, cell),
         fuel_consumed: facts.fuel_consumed,
         host_calls: facts.host_calls,
         limits: facts.limits,
@@ -181,17 +193,22 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
         .collect();
     match ended {
         Ended::Completed => {
-            errors.extend(conditions.iter().filter(|c| !c.met).map(|c| ErrorReport {
-                category: match c.category {
-                    ConditionCategory::Action => ErrorCategory::WrongAction,
-                    ConditionCategory::Parameter => ErrorCategory::WrongParameter,
-                },
-                message: format!(
-                    "condition {} not met: {} ({})",
-                    c.id, c.description, c.detail
-                ),
-                line: None,
-            }));
+            errors.extend(
+                conditions
+                    .iter()
+                    .filter(|c| !c.met && !c.mirrors_refusals)
+                    .map(|c| ErrorReport {
+                        category: match c.category {
+                            ConditionCategory::Action => ErrorCategory::WrongAction,
+                            ConditionCategory::Parameter => ErrorCategory::WrongParameter,
+                        },
+                        message: format!(
+                            "condition {} not met: {} ({})",
+                            c.id, c.description, c.detail
+                        ),
+                        line: None,
+                    }),
+            );
         }
         Ended::ScriptFailed(failure) => attach_failure(&mut errors, cell, failure),
         Ended::Trapped(trap) => errors.push(ErrorReport {

@@ -1,13 +1,17 @@
-//! Robot models: the description from robots/, the state of the arm and effector, and
-//! the planning and timing of motions.
+//! Robot models: the description from robots/, the arm's kinematics and joint state,
+//! and the planning and timing of motions.
 
 mod description;
+pub mod energy;
+pub mod kinematics;
 pub mod motion;
 
-pub use description::{EffectorKind, RobotDescription, RobotType};
+pub use description::{EffectorKind, JointLimits, RobotDescription, RobotType};
 
 use crate::action::{ActionError, ActionErrorKind};
-use crate::geometry::{Pose, Position};
+use crate::geometry::{Pose, Quat, Transform, Vec3, wrap_angle};
+use kinematics::{ArmFrames, Joints};
+use motion::trapezoid_duration;
 
 /// How the tool travels to a target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,32 +22,50 @@ pub enum MotionKind {
     Joint,
 }
 
-/// A planned motion, ready to execute.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlannedMotion {
-    pub target: Pose,
+/// A planned motion: the joint values at every checked point, start to end, and how
+/// long the arm needs for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub waypoints: Vec<Joints>,
     pub duration_s: f64,
+}
+
+impl Plan {
+    pub fn end(&self) -> Joints {
+        self.waypoints.last().copied().unwrap_or([0.0; 6])
+    }
+}
+
+/// Largest joint step between two checked points of a straight-line motion before it
+/// counts as a jump through a singularity, radians.
+const MAX_JOINT_STEP_RAD: f64 = 0.1;
+
+/// Joint-space step between checked points of a joint motion, radians.
+const JOINT_CHECK_STEP_RAD: f64 = 1.0_f64 * std::f64::consts::PI / 180.0;
+
+/// The grasp frame's Z points up out of the piece; the tool points down into it.
+fn tool_flip() -> Quat {
+    Quat::from_rotation_y(std::f64::consts::PI)
 }
 
 /// The robot as it stands now.
 #[derive(Clone, Debug)]
 pub struct Robot {
     pub description: RobotDescription,
-    /// Pose of the tool centre point.
-    pub tool: Pose,
+    pub joints: Joints,
     /// Whether the gripper is closed (a suction robot reports it open).
     pub gripper_closed: bool,
     pub suction_on: bool,
 }
 
 impl Robot {
-    /// The robot at its home pose with the gripper closed, as robots are often parked:
+    /// The robot at its home joints with the gripper closed, as robots are often parked:
     /// a program must check or open it before the first grasp.
     pub fn new(description: RobotDescription) -> Self {
-        let tool = Pose::from_array(description.robot.home);
+        let joints = home_joints(&description);
         Self {
             description,
-            tool,
+            joints,
             gripper_closed: true,
             suction_on: false,
         }
@@ -54,45 +76,256 @@ impl Robot {
     }
 
     pub fn effector(&self) -> EffectorKind {
-        self.description.effector.kind
+        self.description.tool.kind
     }
 
-    pub fn home(&self) -> Pose {
-        Pose::from_array(self.description.robot.home)
+    pub fn name(&self) -> &str {
+        &self.description.robot.name
     }
 
-    fn shoulder(&self) -> Position {
+    pub fn home_joints(&self) -> Joints {
+        home_joints(&self.description)
+    }
+
+    fn base(&self) -> Vec3 {
         let [x, y, z] = self.description.robot.base;
-        Position::new(x, y, z + self.description.robot.shoulder_height_m)
+        Vec3::new(x, y, z)
     }
 
-    /// Plans a motion of the tool to `target`: checks reach and times it.
-    pub fn plan(&self, target: Pose, kind: MotionKind) -> Result<PlannedMotion, ActionError> {
-        let reach = self.description.robot.reach_m;
-        let distance_from_shoulder = target.position().distance(&self.shoulder());
-        if distance_from_shoulder > reach {
+    /// The arm's frames in the world for joints `q`.
+    pub fn frames(&self, q: &Joints) -> ArmFrames {
+        let mut frames = self.description.kinematics.frames(q);
+        let base = self.base();
+        for origin in &mut frames.joint_origins {
+            *origin += base;
+        }
+        frames.forearm_start += base;
+        frames.wrist_centre += base;
+        frames.flange.translation += base;
+        frames
+    }
+
+    /// The tool centre point's transform (Z pointing out of the tool) for joints `q`.
+    pub fn tool_transform(&self, q: &Joints) -> Transform {
+        let flange = self.frames(q).flange;
+        let tip = flange.translation
+            + flange.rotation * Vec3::new(0.0, 0.0, self.description.tool.length_m);
+        Transform::from_parts(tip, flange.rotation)
+    }
+
+    /// The grasp pose [X, Y, Z, Yaw, Pitch, Roll] the tool is at for joints `q`.
+    pub fn tool_pose_at(&self, q: &Joints) -> Pose {
+        let tool = self.tool_transform(q);
+        Pose::from_transform(&Transform::from_parts(
+            tool.translation,
+            tool.rotation * tool_flip().inverse(),
+        ))
+    }
+
+    pub fn tool_pose(&self) -> Pose {
+        self.tool_pose_at(&self.joints)
+    }
+
+    /// The tool transform that puts the tool at grasp pose `pose`.
+    fn tool_target(pose: &Pose) -> Transform {
+        Transform::from_parts(pose.position().to_vec(), pose.rotation() * tool_flip())
+    }
+
+    /// The joint solution for tool transform `tool` nearest to `near`, within limits.
+    fn solve(&self, tool: &Transform, near: &Joints) -> Result<Joints, ActionError> {
+        let back = tool.rotation * Vec3::new(0.0, 0.0, -self.description.tool.length_m);
+        let flange = Transform::from_parts(tool.translation + back - self.base(), tool.rotation);
+        let solutions = self.description.kinematics.inverse(&flange, near);
+        if solutions.is_empty() {
             return Err(ActionError::new(
                 ActionErrorKind::Unreachable,
                 format!(
-                    "[{:.3}, {:.3}, {:.3}] is {distance_from_shoulder:.3} m from the shoulder of {}; it reaches {reach:.3} m",
-                    target.x, target.y, target.z, self.description.robot.name
+                    "{} cannot reach [{:.3}, {:.3}, {:.3}] in that orientation",
+                    self.name(),
+                    tool.translation.x,
+                    tool.translation.y,
+                    tool.translation.z
                 ),
             ));
         }
+        let mut best: Option<(f64, Joints)> = None;
+        let mut nearest_violation: Option<(f64, String)> = None;
+        for solution in solutions {
+            let candidate = self.unwrap_near(&solution, near);
+            let distance: f64 = candidate
+                .iter()
+                .zip(near)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum();
+            match self.limit_violation(&candidate) {
+                None => {
+                    if best.as_ref().is_none_or(|(d, _)| distance < *d) {
+                        best = Some((distance, candidate));
+                    }
+                }
+                Some(violation) => {
+                    if nearest_violation
+                        .as_ref()
+                        .is_none_or(|(d, _)| distance < *d)
+                    {
+                        nearest_violation = Some((distance, violation));
+                    }
+                }
+            }
+        }
+        match (best, nearest_violation) {
+            (Some((_, joints)), _) => Ok(joints),
+            (None, violation) => Err(ActionError::new(
+                ActionErrorKind::LimitExceeded,
+                format!(
+                    "every arm configuration that reaches [{:.3}, {:.3}, {:.3}] breaks a joint limit: {}",
+                    tool.translation.x,
+                    tool.translation.y,
+                    tool.translation.z,
+                    violation.map(|(_, v)| v).unwrap_or_default()
+                ),
+            )),
+        }
+    }
+
+    /// Each angle moved by whole turns to lie nearest `near` (joints with more than a turn
+    /// of range can reach the same pose several ways).
+    fn unwrap_near(&self, q: &Joints, near: &Joints) -> Joints {
+        std::array::from_fn(|i| near[i] + wrap_angle(q[i] - near[i]))
+    }
+
+    /// The first joint outside its limits, in words.
+    pub fn limit_violation(&self, q: &Joints) -> Option<String> {
+        self.description
+            .joints
+            .iter()
+            .zip(q)
+            .find_map(|(limits, value)| {
+                let degrees = value.to_degrees();
+                (degrees < limits.min_deg - 1e-9 || degrees > limits.max_deg + 1e-9).then(|| {
+                    format!(
+                        "{} would be at {degrees:.1}°, its range is {}° to {}°",
+                        limits.name, limits.min_deg, limits.max_deg
+                    )
+                })
+            })
+    }
+
+    /// Plans a straight-line motion of the tool to `target`, checking reach, limits and
+    /// jumps at every step.
+    pub fn plan_linear(&self, target: &Pose) -> Result<Plan, ActionError> {
+        let start = self.tool_transform(&self.joints);
+        let end = Self::tool_target(target);
+        let length = (end.translation - start.translation).length();
+        let angle = start.rotation.angle_between(end.rotation);
+        let step = self.description.motion.check_step_m;
+        let steps = ((length / step)
+            .ceil()
+            .max((angle / JOINT_CHECK_STEP_RAD).ceil())
+            .max(1.0)) as usize;
+        let mut waypoints = Vec::with_capacity(steps + 1);
+        waypoints.push(self.joints);
+        let mut previous = self.joints;
+        for i in 1..=steps {
+            let s = i as f64 / steps as f64;
+            let point = Transform::from_parts(
+                start.translation.lerp(end.translation, s),
+                start.rotation.slerp(end.rotation, s),
+            );
+            let q = self.solve(&point, &previous).map_err(|error| ActionError {
+                message: format!(
+                    "the straight line stops at {:.0}% of the way: {}",
+                    s * 100.0,
+                    error.message
+                ),
+                ..error
+            })?;
+            if let Some((joint, jump)) =
+                largest_step(&previous, &q).filter(|(_, jump)| *jump > MAX_JOINT_STEP_RAD)
+            {
+                return Err(ActionError::new(
+                    ActionErrorKind::Unreachable,
+                    format!(
+                        "the straight line passes a singularity at {:.0}% of the way ({} would turn {:.0}° in one step); use move_joints or another path",
+                        s * 100.0,
+                        self.description.joints[joint].name,
+                        jump.to_degrees()
+                    ),
+                ));
+            }
+            waypoints.push(q);
+            previous = q;
+        }
         let motion = &self.description.motion;
-        let (speed, accel) = match kind {
-            MotionKind::Linear => (motion.linear_speed_m_s, motion.linear_accel_m_s2),
-            MotionKind::Joint => (motion.joint_speed_m_s, motion.joint_accel_m_s2),
-        };
-        let travel = motion::trapezoid_duration(
-            self.tool.position().distance(&target.position()),
-            speed,
-            accel,
-        );
-        let turn = self.tool.max_angle_difference(&target) / motion.angular_speed_rad_s;
-        Ok(PlannedMotion {
-            target,
-            duration_s: travel.max(turn),
+        let cartesian =
+            trapezoid_duration(length, motion.linear_speed_m_s, motion.linear_accel_m_s2).max(
+                trapezoid_duration(
+                    angle,
+                    motion.angular_speed_rad_s,
+                    2.0 * motion.angular_speed_rad_s,
+                ),
+            );
+        let duration_s = cartesian.max(self.joint_path_duration(&waypoints));
+        Ok(Plan {
+            waypoints,
+            duration_s,
         })
     }
+
+    /// Plans a joint-interpolated motion to joints `target`.
+    pub fn plan_joints(&self, target: Joints) -> Result<Plan, ActionError> {
+        if let Some(violation) = self.limit_violation(&target) {
+            return Err(ActionError::new(ActionErrorKind::LimitExceeded, violation));
+        }
+        let largest = largest_step(&self.joints, &target).map_or(0.0, |(_, d)| d);
+        let steps = ((largest / JOINT_CHECK_STEP_RAD).ceil() as usize).max(1);
+        let waypoints = (0..=steps)
+            .map(|i| {
+                let s = i as f64 / steps as f64;
+                std::array::from_fn(|j| self.joints[j] + (target[j] - self.joints[j]) * s)
+            })
+            .collect::<Vec<Joints>>();
+        let duration_s = self.joint_path_duration(&waypoints);
+        Ok(Plan {
+            waypoints,
+            duration_s,
+        })
+    }
+
+    /// Plans a joint-interpolated motion that ends with the tool at `target`.
+    pub fn plan_joints_to(&self, target: &Pose) -> Result<Plan, ActionError> {
+        let joints = self.solve(&Self::tool_target(target), &self.joints)?;
+        self.plan_joints(joints)
+    }
+
+    /// The time each joint needs to travel its share of the path at its scaled speed and
+    /// acceleration; the slowest joint sets the pace for all.
+    fn joint_path_duration(&self, waypoints: &[Joints]) -> f64 {
+        let scaling = self.description.motion.speed_scaling;
+        (0..6)
+            .map(|j| {
+                let travel: f64 = waypoints
+                    .windows(2)
+                    .map(|w| (w[1][j] - w[0][j]).abs())
+                    .sum();
+                let limits = &self.description.joints[j];
+                trapezoid_duration(
+                    travel,
+                    limits.max_speed_deg_s.to_radians() * scaling,
+                    limits.max_accel_deg_s2.to_radians() * scaling,
+                )
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+fn home_joints(description: &RobotDescription) -> Joints {
+    description.robot.home_joints_deg.map(f64::to_radians)
+}
+
+/// The joint that moves most between `a` and `b`, and by how much.
+fn largest_step(a: &Joints, b: &Joints) -> Option<(usize, f64)> {
+    (0..6)
+        .map(|j| (j, (b[j] - a[j]).abs()))
+        .max_by(|x, y| x.1.total_cmp(&y.1))
 }

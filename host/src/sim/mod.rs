@@ -1,21 +1,61 @@
-//! The world the robot acts on. This first version is kinematic: pieces stay where
-//! they are put and a held piece follows the tool. Physics comes behind the same
-//! interface.
+//! The world the robot acts on: tables, obstacles and pieces in a rapier3d physics
+//! world. A held piece follows the tool; a released piece falls and settles; at the
+//! end the world runs on to show whether the structure stands.
 
 pub mod names;
+pub mod physics;
+
+use rapier3d_f64::prelude::RigidBodyHandle;
 
 use crate::action::ActionError;
-use crate::geometry::{Pose, Position};
+use crate::geometry::{Pose, Position, Transform, Vec3};
+use crate::robot::EffectorKind;
 use crate::task::TaskFile;
+use physics::Physics;
+
+/// Thickness of the floor slab under z = 0, metres.
+const FLOOR_THICKNESS_M: f64 = 0.1;
+/// Longest a release may take to settle, simulated seconds.
+const MAX_SETTLE_S: f64 = 3.0;
 
 /// A piece of material in the world.
 #[derive(Clone, Debug)]
 pub struct Piece {
     pub name: String,
     pub kind: String,
+    /// Pose of the piece's centre, as of the last physics step or tool motion.
     pub pose: Pose,
     pub size: [f64; 3],
     pub mass_kg: f64,
+    pub held_by: EffectorKind,
+    body: RigidBodyHandle,
+}
+
+impl Piece {
+    pub fn half_extents(&self) -> Vec3 {
+        Vec3::new(self.size[0] / 2.0, self.size[1] / 2.0, self.size[2] / 2.0)
+    }
+
+    pub fn volume_m3(&self) -> f64 {
+        self.size.iter().product()
+    }
+
+    /// Where the effector takes hold: the centre for a gripper, the top face's centre
+    /// for a suction cup.
+    pub fn grasp_offset(&self) -> Vec3 {
+        match self.held_by {
+            EffectorKind::Gripper => Vec3::ZERO,
+            EffectorKind::Suction => Vec3::new(0.0, 0.0, self.size[2] / 2.0),
+        }
+    }
+}
+
+/// A fixed box: a table under an area, or an obstacle.
+#[derive(Clone, Debug)]
+pub struct Fixture {
+    pub name: String,
+    pub pose: Transform,
+    pub half_extents: Vec3,
 }
 
 /// A named area.
@@ -25,29 +65,75 @@ pub struct AreaState {
     pub center: Position,
 }
 
-/// Every piece and area, and which piece the tool holds.
-#[derive(Clone, Debug)]
+/// The held piece and where it sits in the tool's frame.
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    index: usize,
+    in_tool: Transform,
+}
+
+/// Every piece, area and fixture, and the physics that moves them.
 pub struct World {
     pub pieces: Vec<Piece>,
     pub areas: Vec<AreaState>,
-    held: Option<usize>,
+    pub fixtures: Vec<Fixture>,
+    held: Option<Held>,
+    physics: Physics,
 }
 
 impl World {
-    /// The world as a task file lays it out.
+    /// The world as a task file lays it out, settled.
     pub fn from_task(task: &TaskFile) -> Self {
+        let mut physics = Physics::new();
+        let mut fixtures = vec![Fixture {
+            name: "floor".into(),
+            pose: Transform::from_translation(Vec3::new(0.0, 0.0, -FLOOR_THICKNESS_M / 2.0)),
+            half_extents: Vec3::new(50.0, 50.0, FLOOR_THICKNESS_M / 2.0),
+        }];
+        for area in task.areas.iter().filter(|a| a.table) {
+            let [x, y, top] = area.center;
+            fixtures.push(Fixture {
+                name: format!("{} table", area.name),
+                pose: Transform::from_translation(Vec3::new(x, y, top / 2.0)),
+                half_extents: Vec3::new(area.size[0] / 2.0, area.size[1] / 2.0, top / 2.0),
+            });
+        }
+        for obstacle in &task.obstacles {
+            let [x, y, z] = obstacle.center;
+            fixtures.push(Fixture {
+                name: obstacle.name.clone(),
+                pose: Transform::from_translation(Vec3::new(x, y, z)),
+                half_extents: Vec3::new(
+                    obstacle.size[0] / 2.0,
+                    obstacle.size[1] / 2.0,
+                    obstacle.size[2] / 2.0,
+                ),
+            });
+        }
+        for fixture in &fixtures {
+            physics.add_fixed_box(&fixture.pose, fixture.half_extents);
+        }
         let pieces = task
             .objects
             .iter()
-            .map(|object| {
-                let material = task.material_of(object);
-                Piece {
+            .filter_map(|object| {
+                let material = task.material_of(object)?;
+                let pose = Pose::from_array(object.pose);
+                let half = Vec3::new(
+                    material.size[0] / 2.0,
+                    material.size[1] / 2.0,
+                    material.size[2] / 2.0,
+                );
+                let body = physics.add_piece(&pose.transform(), half, material.mass_kg);
+                Some(Piece {
                     name: object.name.clone(),
                     kind: object.kind.clone(),
-                    pose: Pose::from_array(object.pose),
-                    size: material.map_or([0.0; 3], |m| m.size),
-                    mass_kg: material.map_or(0.0, |m| m.mass_kg),
-                }
+                    pose,
+                    size: material.size,
+                    mass_kg: material.mass_kg,
+                    held_by: material.held_by,
+                    body,
+                })
             })
             .collect();
         let areas = task
@@ -58,11 +144,15 @@ impl World {
                 center: Position::new(area.center[0], area.center[1], area.center[2]),
             })
             .collect();
-        Self {
+        let mut world = Self {
             pieces,
             areas,
+            fixtures,
             held: None,
-        }
+            physics,
+        };
+        world.settle();
+        world
     }
 
     /// The index of the piece a program's name refers to.
@@ -76,36 +166,73 @@ impl World {
         Ok(&self.areas[index])
     }
 
-    /// The piece held by the tool, if any.
+    /// The index of the held piece, if any.
+    pub fn held_index(&self) -> Option<usize> {
+        self.held.map(|held| held.index)
+    }
+
     pub fn held(&self) -> Option<&Piece> {
-        self.held.map(|index| &self.pieces[index])
+        self.held_index().map(|index| &self.pieces[index])
     }
 
-    /// The piece whose centre is nearest `point`, with its distance.
-    pub fn nearest_piece(&self, point: &Position) -> Option<(usize, f64)> {
-        self.pieces
-            .iter()
-            .enumerate()
-            .map(|(index, piece)| (index, piece.pose.position().distance(point)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
+    /// The grasp pose of piece `index` where it lies now.
+    pub fn grasp_pose(&self, index: usize) -> Pose {
+        let piece = &self.pieces[index];
+        let transform = piece.pose.transform();
+        let point = transform.translation + transform.rotation * piece.grasp_offset();
+        Pose {
+            x: point.x,
+            y: point.y,
+            z: point.z,
+            ..piece.pose
+        }
     }
 
-    /// The tool takes hold of piece `index`.
-    pub fn attach(&mut self, index: usize) {
-        self.held = Some(index);
+    /// The tool takes hold of piece `index`, keeping it where it is relative to the tool.
+    pub fn attach(&mut self, index: usize, tool: &Transform) {
+        let in_tool = tool.inv_mul(&self.pieces[index].pose.transform());
+        self.physics.hold(self.pieces[index].body);
+        self.held = Some(Held { index, in_tool });
     }
 
-    /// The tool lets go; the piece stays where the tool left it. Returns its name.
-    pub fn release(&mut self) -> Option<String> {
-        self.held
-            .take()
-            .map(|index| self.pieces[index].name.clone())
+    /// Where the held piece would be with the tool at `tool`.
+    pub fn held_pose_at(&self, tool: &Transform) -> Option<(usize, Transform)> {
+        self.held.map(|held| (held.index, *tool * held.in_tool))
     }
 
     /// Moves the held piece with the tool.
-    pub fn carry(&mut self, tool: &Pose) {
-        if let Some(index) = self.held {
-            self.pieces[index].pose = *tool;
+    pub fn carry(&mut self, tool: &Transform) {
+        if let Some((index, pose)) = self.held_pose_at(tool) {
+            self.physics.place_held(self.pieces[index].body, &pose);
+            self.pieces[index].pose = Pose::from_transform(&pose);
+        }
+    }
+
+    /// The tool lets go: the piece falls and the world settles. Returns its name.
+    pub fn release(&mut self) -> Option<String> {
+        let held = self.held.take()?;
+        self.physics.release(self.pieces[held.index].body);
+        self.settle();
+        Some(self.pieces[held.index].name.clone())
+    }
+
+    /// Runs physics until everything rests; updates the pieces' poses.
+    fn settle(&mut self) {
+        self.physics.settle(MAX_SETTLE_S);
+        self.sync_poses();
+    }
+
+    /// Runs physics on for `seconds` (the stability test at the end of a run).
+    pub fn run_on(&mut self, seconds: f64) {
+        self.physics.run_for(seconds);
+        self.sync_poses();
+    }
+
+    fn sync_poses(&mut self) {
+        for piece in &mut self.pieces {
+            if let Some(pose) = self.physics.pose_of(piece.body) {
+                piece.pose = Pose::from_transform(&pose);
+            }
         }
     }
 }

@@ -3,6 +3,8 @@
 
 use serde::Deserialize;
 
+use crate::action::ActionErrorKind;
+use crate::cell::Cell;
 use crate::cell::trace::{Effect, TraceEntry};
 use crate::geometry::Pose;
 use crate::sim::World;
@@ -25,6 +27,45 @@ pub enum ConditionCheck {
     PlacedInAssemblyOrder,
     /// The robot refused no action (no collision, limit or reach error).
     NoRefusedActions,
+    /// No motion was refused for a collision of the robot, the held piece and the scene.
+    NoCollisions,
+    /// Every grasp and every release is approached from, and left to, `distance_m`
+    /// straight above it, with straight-line moves.
+    SafeApproachRetreat {
+        distance_m: f64,
+        #[serde(default = "default_waypoint_tolerance_m")]
+        tolerance_m: f64,
+    },
+    /// The finished structure stands: no piece moves more than this while physics runs on.
+    StructureStable {
+        #[serde(default = "default_drift_mm")]
+        max_displacement_mm: f64,
+        #[serde(default = "default_drift_deg")]
+        max_rotation_deg: f64,
+    },
+}
+
+impl ConditionCheck {
+    /// Whether a failure of this check repeats errors the trace already reports (the
+    /// refused actions), so that it must not be counted a second time.
+    pub fn mirrors_refusals(&self) -> bool {
+        matches!(
+            self,
+            ConditionCheck::NoRefusedActions | ConditionCheck::NoCollisions
+        )
+    }
+}
+
+fn default_waypoint_tolerance_m() -> f64 {
+    0.01
+}
+
+fn default_drift_mm() -> f64 {
+    1.0
+}
+
+fn default_drift_deg() -> f64 {
+    1.0
 }
 
 fn default_position_tolerance_mm() -> f64 {
@@ -58,13 +99,9 @@ impl ConditionOutcome {
     }
 }
 
-/// Runs one checker.
-pub fn evaluate(
-    check: &ConditionCheck,
-    task: &TaskFile,
-    trace: &[TraceEntry],
-    world: &World,
-) -> ConditionOutcome {
+/// Runs one checker on the finished run.
+pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> ConditionOutcome {
+    let (trace, world) = (cell.trace(), &cell.world);
     match check {
         ConditionCheck::PiecesAtTargets {
             tolerance_mm,
@@ -73,6 +110,15 @@ pub fn evaluate(
         ConditionCheck::EffectorCheckedBeforeFirstGrasp => checked_before_first_grasp(trace),
         ConditionCheck::PlacedInAssemblyOrder => placed_in_order(task, trace),
         ConditionCheck::NoRefusedActions => no_refusals(trace),
+        ConditionCheck::NoCollisions => no_collisions(trace),
+        ConditionCheck::SafeApproachRetreat {
+            distance_m,
+            tolerance_m,
+        } => safe_approach_retreat(trace, *distance_m, *tolerance_m),
+        ConditionCheck::StructureStable {
+            max_displacement_mm,
+            max_rotation_deg,
+        } => structure_stable(cell, *max_displacement_mm, *max_rotation_deg),
     }
 }
 
@@ -179,5 +225,130 @@ fn no_refusals(trace: &[TraceEntry]) -> ConditionOutcome {
         ConditionOutcome::met("no action was refused")
     } else {
         ConditionOutcome::failed(refused.join("; "))
+    }
+}
+
+fn no_collisions(trace: &[TraceEntry]) -> ConditionOutcome {
+    let collisions: Vec<String> = trace
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| match &e.outcome {
+            Err(error) if error.kind == ActionErrorKind::Collision => {
+                Some(format!("action {i} {}: {}", e.action.name(), error.message))
+            }
+            _ => None,
+        })
+        .collect();
+    if collisions.is_empty() {
+        ConditionOutcome::met("no motion would have collided")
+    } else {
+        ConditionOutcome::failed(collisions.join("; "))
+    }
+}
+
+/// The grasps and releases of the trace, with their trace index and tool pose.
+fn handling_events(
+    trace: &[TraceEntry],
+) -> impl Iterator<Item = (usize, &'static str, &str, Pose)> {
+    trace
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| match &e.effect {
+            Some(Effect::Grasped { object }) => Some((i, "grasp", object.as_str(), e.tool_after)),
+            Some(Effect::Released { object }) => {
+                Some((i, "release", object.as_str(), e.tool_after))
+            }
+            _ => None,
+        })
+}
+
+fn safe_approach_retreat(
+    trace: &[TraceEntry],
+    distance_m: f64,
+    tolerance_m: f64,
+) -> ConditionOutcome {
+    let mut problems = Vec::new();
+    let mut events = 0;
+    for (index, what, object, at) in handling_events(trace) {
+        events += 1;
+        let above = at.raised(distance_m);
+        let approach = trace[..index].iter().rev().find(|e| e.is_motion());
+        let retreat = trace[index + 1..].iter().find(|e| e.is_motion());
+        match approach {
+            Some(m) if matches!(m.action, crate::action::Action::MoveTo(_)) && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
+            Some(m) => problems.push(format!(
+                "the {what} of {object} (action {index}) was approached from {}, not {distance_m} m straight above",
+                describe_start(m, &at)
+            )),
+            None => problems.push(format!("the {what} of {object} (action {index}) had no approach motion")),
+        }
+        match retreat {
+            Some(m) if matches!(m.action, crate::action::Action::MoveTo(_)) && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
+            Some(m) => problems.push(format!(
+                "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
+                describe_end(m, &at)
+            )),
+            None => problems.push(format!("after the {what} of {object} (action {index}) the tool did not move away")),
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!(
+            "{events} grasps and releases, each approached and left {distance_m} m above"
+        ))
+    } else {
+        ConditionOutcome::failed(problems.join("; "))
+    }
+}
+
+/// Where a motion started, relative to the point it led to.
+fn describe_start(motion: &TraceEntry, at: &Pose) -> String {
+    relative(motion, &motion.tool_before, at)
+}
+
+fn describe_end(motion: &TraceEntry, at: &Pose) -> String {
+    relative(motion, &motion.tool_after, at)
+}
+
+fn relative(motion: &TraceEntry, point: &Pose, at: &Pose) -> String {
+    let (dx, dy, dz) = (point.x - at.x, point.y - at.y, point.z - at.z);
+    let how = if matches!(motion.action, crate::action::Action::MoveTo(_)) {
+        "a straight move"
+    } else {
+        "a joint move"
+    };
+    format!(
+        "{dz:+.3} m vertically and {:.3} m sideways ({how})",
+        (dx * dx + dy * dy).sqrt()
+    )
+}
+
+fn structure_stable(
+    cell: &Cell,
+    max_displacement_mm: f64,
+    max_rotation_deg: f64,
+) -> ConditionOutcome {
+    let Some(drift) = cell.drift() else {
+        return ConditionOutcome::failed("the stability run did not happen");
+    };
+    let moved: Vec<String> = drift
+        .iter()
+        .filter(|d| d.displacement_mm > max_displacement_mm || d.rotation_deg > max_rotation_deg)
+        .map(|d| {
+            format!(
+                "{} moved {:.1} mm and turned {:.1}°",
+                d.object, d.displacement_mm, d.rotation_deg
+            )
+        })
+        .collect();
+    if moved.is_empty() {
+        ConditionOutcome::met(format!(
+            "nothing moved more than {max_displacement_mm} mm or {max_rotation_deg}° in {} s of physics after the last action",
+            crate::cell::STABILITY_RUN_S
+        ))
+    } else {
+        ConditionOutcome::failed(format!(
+            "the structure moved when physics ran on: {}",
+            moved.join("; ")
+        ))
     }
 }

@@ -5,7 +5,9 @@ mod conditions;
 mod schema;
 
 pub use conditions::{ConditionCheck, ConditionOutcome, evaluate};
-pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Target, TaskFile};
+pub use schema::{
+    Area, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, Target, TaskFile,
+};
 
 use std::path::{Path, PathBuf};
 

@@ -23,6 +23,8 @@ pub struct TaskFile {
     pub chain_of_action: Vec<String>,
     #[serde(default)]
     pub areas: Vec<Area>,
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
     pub materials: Vec<Material>,
     pub objects: Vec<ObjectSpec>,
     pub targets: Vec<Target>,
@@ -35,6 +37,24 @@ pub struct TaskFile {
 pub struct Area {
     pub name: String,
     /// Centre of the area's top surface, metres.
+    pub center: [f64; 3],
+    /// Extent along X and Y, metres.
+    pub size: [f64; 2],
+    /// Whether a solid table stands under the area, from the floor to its surface.
+    #[serde(default = "yes")]
+    pub table: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A fixed box the robot must not touch.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    pub name: String,
+    /// Centre of the box, metres.
     pub center: [f64; 3],
     /// Extent along X, Y, Z, metres.
     pub size: [f64; 3],
@@ -130,7 +150,17 @@ impl TaskFile {
         }
         for (i, area) in self.areas.iter().enumerate() {
             finite(&format!("areas[{i}].center"), &area.center)?;
-            finite(&format!("areas[{i}].size"), &area.size)?;
+            positive(&format!("areas[{i}].size"), &area.size)?;
+            if area.table && area.center[2] <= 0.0 {
+                return Err((
+                    format!("areas[{i}].center"),
+                    "a table's surface must be above the floor (Z > 0)".into(),
+                ));
+            }
+        }
+        for (i, obstacle) in self.obstacles.iter().enumerate() {
+            finite(&format!("obstacles[{i}].center"), &obstacle.center)?;
+            positive(&format!("obstacles[{i}].size"), &obstacle.size)?;
         }
         let mut orders = HashSet::new();
         for (i, target) in self.targets.iter().enumerate() {
@@ -165,6 +195,14 @@ impl TaskFile {
         self.materials
             .iter()
             .find(|material| material.kind == object.kind)
+    }
+}
+
+fn positive(field: &str, values: &[f64]) -> Result<(), (String, String)> {
+    if values.iter().all(|v| v.is_finite() && *v > 0.0) {
+        Ok(())
+    } else {
+        Err((field.to_owned(), "must hold positive numbers".to_owned()))
     }
 }
 

@@ -1,0 +1,211 @@
+//! Collision geometry: the arm as capsules, the gripper as boxes, the held piece, and
+//! the scene (floor, tables, obstacles, pieces) as boxes; parry3d tests every pair whose
+//! bounding boxes meet.
+
+use rapier3d_f64::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier3d_f64::parry::query::intersection_test;
+use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
+
+use crate::geometry::{Transform, Vec3};
+use crate::robot::kinematics::Joints;
+use crate::robot::{EffectorKind, Robot};
+use crate::sim::World;
+
+/// Robot shapes are shrunk by this much, metres, so that resting contact (a brick set
+/// down on another, jaws closed on a piece) is not a collision; an overlap deeper than
+/// this is.
+pub const SKIN_M: f64 = 0.002;
+
+/// How far the gripper's jaws reach past the tool centre point, metres.
+const JAW_TIP_BEYOND_TCP_M: f64 = 0.02;
+/// Thickness of the gripper's palm, metres.
+const PALM_THICKNESS_M: f64 = 0.04;
+
+/// One solid body with a name for messages.
+pub struct Body {
+    pub name: String,
+    pub pose: Transform,
+    pub shape: Box<dyn Shape>,
+    aabb: Aabb,
+}
+
+impl Body {
+    fn new(name: impl Into<String>, pose: Transform, shape: Box<dyn Shape>) -> Self {
+        let aabb = shape.compute_aabb(&pose);
+        Self {
+            name: name.into(),
+            pose,
+            shape,
+            aabb,
+        }
+    }
+
+    fn cuboid(name: impl Into<String>, pose: Transform, half_extents: Vec3) -> Self {
+        Self::new(name, pose, Box::new(Cuboid::new(half_extents)))
+    }
+
+    fn capsule(name: impl Into<String>, a: Vec3, b: Vec3, radius: f64) -> Self {
+        Self::new(
+            name,
+            Transform::IDENTITY,
+            Box::new(Capsule::new(a, b, radius)),
+        )
+    }
+
+    fn touches(&self, other: &Body) -> bool {
+        self.aabb.intersects(&other.aabb)
+            && intersection_test(
+                &self.pose,
+                self.shape.as_ref(),
+                &other.pose,
+                other.shape.as_ref(),
+            )
+            .is_ok_and(|result| result.intersecting)
+    }
+}
+
+/// The fixed scene and every piece but the held one.
+pub fn scene(world: &World) -> Vec<Body> {
+    let held = world.held_index();
+    let fixtures = world
+        .fixtures
+        .iter()
+        .map(|f| Body::cuboid(f.name.clone(), f.pose, f.half_extents));
+    let pieces = world
+        .pieces
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| Some(*i) != held)
+        .map(|(_, p)| Body::cuboid(p.name.clone(), p.pose.transform(), p.half_extents()));
+    fixtures.chain(pieces).collect()
+}
+
+/// The robot's bodies at joints `q`, with the held piece where the tool carries it.
+pub fn robot_bodies(robot: &Robot, q: &Joints, world: &World) -> Vec<Body> {
+    let frames = robot.frames(q);
+    let links = &robot.description.links;
+    let [_, shoulder, elbow, ..] = frames.joint_origins;
+    let base = Vec3::from(robot.description.robot.base);
+    let shrink = |r: f64| (r - SKIN_M).max(0.001);
+    let mut bodies = vec![
+        Body::capsule(
+            "robot base",
+            base + Vec3::new(0.0, 0.0, links.base_radius_m + 0.05),
+            Vec3::new(base.x, base.y, shoulder.z),
+            shrink(links.base_radius_m),
+        ),
+        Body::capsule(
+            "upper arm",
+            shoulder,
+            elbow,
+            shrink(links.upper_arm_radius_m),
+        ),
+        Body::capsule(
+            "forearm",
+            elbow,
+            frames.forearm_start,
+            shrink(links.forearm_radius_m),
+        ),
+        Body::capsule(
+            "forearm",
+            frames.forearm_start,
+            frames.wrist_centre,
+            shrink(links.forearm_radius_m),
+        ),
+        Body::capsule(
+            "wrist",
+            frames.wrist_centre,
+            frames.flange.translation,
+            shrink(links.wrist_radius_m),
+        ),
+    ];
+    let tool = robot.tool_transform(q);
+    bodies.extend(tool_bodies(robot, &tool, world));
+    if let Some((index, pose)) = world.held_pose_at(&tool) {
+        let half = world.pieces[index].half_extents() - Vec3::splat(SKIN_M);
+        bodies.push(Body::cuboid(
+            format!("held {}", world.pieces[index].name),
+            pose,
+            half,
+        ));
+    }
+    bodies
+}
+
+/// The effector's boxes in the tool frame (Z out of the tool, origin at the tool centre).
+fn tool_bodies(robot: &Robot, tool: &Transform, world: &World) -> Vec<Body> {
+    let spec = &robot.description.tool;
+    let at = |offset: Vec3| *tool * Transform::from_translation(offset);
+    let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
+    match spec.kind {
+        EffectorKind::Gripper => {
+            let half_gap = match world.held() {
+                Some(piece) => piece.size[1] / 2.0,
+                None if robot.gripper_closed => 0.01,
+                None => spec.opening_width_m / 2.0,
+            };
+            let finger_half = Vec3::new(
+                0.04,
+                spec.finger_thickness_m / 2.0,
+                spec.finger_length_m / 2.0,
+            );
+            let finger_z = JAW_TIP_BEYOND_TCP_M - spec.finger_length_m / 2.0;
+            let finger_y = half_gap + spec.finger_thickness_m / 2.0;
+            let palm_z = JAW_TIP_BEYOND_TCP_M - spec.finger_length_m - PALM_THICKNESS_M / 2.0;
+            let palm_half = Vec3::new(
+                0.06,
+                half_gap + spec.finger_thickness_m,
+                PALM_THICKNESS_M / 2.0,
+            );
+            let column_top = palm_z - PALM_THICKNESS_M / 2.0;
+            let column_half =
+                Vec3::new(0.06, 0.06, ((spec.length_m + column_top) / 2.0).max(0.001));
+            vec![
+                Body::cuboid(
+                    "gripper jaw",
+                    at(Vec3::new(0.0, finger_y, finger_z)),
+                    shrunk(finger_half),
+                ),
+                Body::cuboid(
+                    "gripper jaw",
+                    at(Vec3::new(0.0, -finger_y, finger_z)),
+                    shrunk(finger_half),
+                ),
+                Body::cuboid(
+                    "gripper",
+                    at(Vec3::new(0.0, 0.0, palm_z)),
+                    shrunk(palm_half),
+                ),
+                Body::cuboid(
+                    "gripper",
+                    at(Vec3::new(0.0, 0.0, (column_top - spec.length_m) / 2.0)),
+                    shrunk(column_half),
+                ),
+            ]
+        }
+        EffectorKind::Suction => {
+            let cup_half = Vec3::new(0.05, 0.05, spec.length_m / 2.0);
+            vec![Body::cuboid(
+                "suction cup",
+                at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0)),
+                shrunk(cup_half),
+            )]
+        }
+    }
+}
+
+/// The first pair of robot and scene bodies that overlap, by name.
+pub fn first_contact(robot_bodies: &[Body], scene: &[Body]) -> Option<(String, String)> {
+    for part in robot_bodies {
+        for body in scene {
+            // The robot's column stands on the floor.
+            if part.name == "robot base" && body.name == "floor" {
+                continue;
+            }
+            if part.touches(body) {
+                return Some((part.name.clone(), body.name.clone()));
+            }
+        }
+    }
+    None
+}

@@ -1,0 +1,230 @@
+//! Kinematics of six-axis arms with a spherical wrist, in the OPW parameterisation
+//! (Brandstötter, Angerer, Hofbaur 2014): seven lengths describe the whole chain, and
+//! the inverse has a closed form with up to eight solutions.
+//!
+//! Joint values `q` are the robot's own (as its controller shows them); the model
+//! angles are `θ = sign·q − offset`.
+
+use serde::Deserialize;
+
+use crate::geometry::{Mat3, Quat, Transform, Vec3};
+
+/// The OPW parameters of an arm, metres and radians.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OpwParameters {
+    pub a1: f64,
+    pub a2: f64,
+    pub b: f64,
+    pub c1: f64,
+    pub c2: f64,
+    pub c3: f64,
+    pub c4: f64,
+    /// Model-angle offsets per joint, degrees.
+    pub offsets_deg: [f64; 6],
+    /// Direction of each joint relative to the model, +1 or −1.
+    pub signs: [f64; 6],
+}
+
+/// Joint values of a six-axis arm, radians.
+pub type Joints = [f64; 6];
+
+/// Where the parts of the arm are for given joints: the points the collision model
+/// and the gravity-torque model need, and each joint's axis.
+#[derive(Clone, Debug)]
+pub struct ArmFrames {
+    /// Origin of each joint's axis, world frame (joints 4–6 meet at the wrist centre).
+    pub joint_origins: [Vec3; 6],
+    /// Unit axis of each joint, world frame.
+    pub joint_axes: [Vec3; 6],
+    /// The elbow's corner: where the forearm's offset (a2) meets its length (c3).
+    pub forearm_start: Vec3,
+    pub wrist_centre: Vec3,
+    pub flange: Transform,
+}
+
+impl OpwParameters {
+    fn model_angles(&self, q: &Joints) -> Joints {
+        std::array::from_fn(|i| self.signs[i] * q[i] - self.offsets_deg[i].to_radians())
+    }
+
+    fn joint_values(&self, theta: &Joints) -> Joints {
+        std::array::from_fn(|i| self.signs[i] * (theta[i] + self.offsets_deg[i].to_radians()))
+    }
+
+    /// The flange pose (origin at the flange face, Z out of it) for joints `q`,
+    /// relative to the robot's base.
+    pub fn forward(&self, q: &Joints) -> Transform {
+        self.frames(q).flange
+    }
+
+    /// All frames of the arm for joints `q`, relative to the robot's base.
+    pub fn frames(&self, q: &Joints) -> ArmFrames {
+        let t = self.model_angles(q);
+        let base_turn = Quat::from_rotation_z(t[0]);
+        let shoulder = base_turn * Vec3::new(self.a1, self.b, self.c1);
+        let elbow =
+            shoulder + base_turn * Vec3::new(self.c2 * t[1].sin(), 0.0, self.c2 * t[1].cos());
+        // The forearm frame: Rz(θ1)·Ry(θ2+θ3); its Z axis runs along the forearm.
+        let forearm = base_turn * Quat::from_rotation_y(t[1] + t[2]);
+        let forearm_start = elbow + forearm * Vec3::new(self.a2, 0.0, 0.0);
+        let wrist_centre = forearm_start + forearm * Vec3::new(0.0, 0.0, self.c3);
+        let wrist = forearm
+            * Quat::from_rotation_z(t[3])
+            * Quat::from_rotation_y(t[4])
+            * Quat::from_rotation_z(t[5]);
+        let flange_origin = wrist_centre + wrist * Vec3::new(0.0, 0.0, self.c4);
+        let y1 = base_turn * Vec3::Y;
+        let axis5 = forearm * Quat::from_rotation_z(t[3]) * Vec3::Y;
+        let axes = [Vec3::Z, y1, y1, forearm * Vec3::Z, axis5, wrist * Vec3::Z];
+        let signed = std::array::from_fn(|i| axes[i] * self.signs[i]);
+        ArmFrames {
+            joint_origins: [
+                Vec3::ZERO,
+                shoulder,
+                elbow,
+                wrist_centre,
+                wrist_centre,
+                wrist_centre,
+            ],
+            joint_axes: signed,
+            forearm_start,
+            wrist_centre,
+            flange: Transform::from_parts(flange_origin, wrist),
+        }
+    }
+
+    /// Every joint solution that puts the flange at `flange` (relative to the base),
+    /// in no particular order; none if the pose is out of reach. Joint limits are not
+    /// applied here.
+    pub fn inverse(&self, flange: &Transform, current: &Joints) -> Vec<Joints> {
+        let rotation = Mat3::from_quat(flange.rotation);
+        let tool_z = rotation.z_axis;
+        let c = flange.translation - tool_z * self.c4;
+        let (a1, a2, b, c1, c2, c3) = (self.a1, self.a2, self.b, self.c1, self.c2, self.c3);
+        let horizontal = c.x * c.x + c.y * c.y - b * b;
+        if horizontal < 0.0 {
+            return Vec::new();
+        }
+        let nx1 = horizontal.sqrt() - a1;
+        let height = c.z - c1;
+        let s1_sq = nx1 * nx1 + height * height;
+        let s2_sq = (nx1 + 2.0 * a1).powi(2) + height * height;
+        let k_sq = a2 * a2 + c3 * c3;
+        let (s1, s2, k) = (s1_sq.sqrt(), s2_sq.sqrt(), k_sq.sqrt());
+        let psi3 = a2.atan2(c3);
+        let heading = c.y.atan2(c.x);
+        let shoulder_turn = b.atan2(nx1 + a1);
+        let theta1 = [
+            heading - shoulder_turn,
+            heading + shoulder_turn - std::f64::consts::PI,
+        ];
+
+        let mut arms: Vec<[f64; 3]> = Vec::new();
+        // Front solutions (θ1 = theta1[0]) use s1, back solutions use s2.
+        for (t1, s, s_sq, lean) in [
+            (theta1[0], s1, s1_sq, nx1.atan2(height)),
+            (theta1[1], s2, s2_sq, -(nx1 + 2.0 * a1).atan2(height)),
+        ] {
+            let cos2 = (s_sq + c2 * c2 - k_sq) / (2.0 * s * c2);
+            let cos3 = (s_sq - c2 * c2 - k_sq) / (2.0 * c2 * k);
+            if !(cos2.abs() <= 1.0 && cos3.abs() <= 1.0) || s == 0.0 {
+                continue;
+            }
+            let (alpha, gamma) = (cos2.acos(), cos3.acos());
+            arms.push([t1, -alpha + lean, gamma - psi3]);
+            arms.push([t1, alpha + lean, -gamma - psi3]);
+        }
+
+        let mut solutions = Vec::new();
+        for [t1, t2, t3] in arms {
+            let forearm = Quat::from_rotation_z(t1) * Quat::from_rotation_y(t2 + t3);
+            let m = Mat3::from_quat(forearm.inverse()) * rotation;
+            // m = Rz(θ4)·Ry(θ5)·Rz(θ6)
+            let (m02, m12, m22) = (m.z_axis.x, m.z_axis.y, m.z_axis.z);
+            let (m20, m21) = (m.x_axis.z, m.y_axis.z);
+            let s5 = (m02 * m02 + m12 * m12).sqrt();
+            let wrists: Vec<[f64; 3]> = if s5 < 1e-9 {
+                // Wrist singularity: only θ4 + θ6 (or θ4 − θ6) is defined; keep θ4 where it is.
+                let t4 = self.model_angles(current)[3];
+                let (m00, m10) = (m.x_axis.x, m.x_axis.y);
+                if m22 > 0.0 {
+                    vec![[t4, 0.0, m10.atan2(m00) - t4]]
+                } else {
+                    vec![[t4, std::f64::consts::PI, t4 - (-m10).atan2(-m00)]]
+                }
+            } else {
+                let t5 = s5.atan2(m22);
+                let t4 = m12.atan2(m02);
+                let t6 = m21.atan2(-m20);
+                vec![
+                    [t4, t5, t6],
+                    [t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI],
+                ]
+            };
+            for [t4, t5, t6] in wrists {
+                solutions.push(self.joint_values(&[t1, t2, t3, t4, t5, t6]));
+            }
+        }
+        solutions
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ABB IRB6700-235/2.65.
+    fn irb6700() -> OpwParameters {
+        OpwParameters {
+            a1: 0.32,
+            a2: -0.2,
+            b: 0.0,
+            c1: 0.78,
+            c2: 1.135,
+            c3: 1.1825,
+            c4: 0.2,
+            offsets_deg: [0.0, 0.0, -90.0, 0.0, 0.0, 0.0],
+            signs: [1.0; 6],
+        }
+    }
+
+    #[test]
+    fn the_zero_pose_puts_the_wrist_where_the_data_sheet_does() {
+        let frames = irb6700().frames(&[0.0; 6]);
+        // Wrist centre at a1 + c3 forward, c1 + c2 − a2 up; flange c4 further forward.
+        assert!(
+            (frames.wrist_centre - Vec3::new(1.5025, 0.0, 2.115)).length() < 1e-12,
+            "{:?}",
+            frames.wrist_centre
+        );
+        assert!((frames.flange.translation - Vec3::new(1.7025, 0.0, 2.115)).length() < 1e-12);
+        assert!((frames.flange.rotation * Vec3::Z - Vec3::X).length() < 1e-12);
+    }
+
+    #[test]
+    fn every_inverse_solution_reproduces_the_pose() {
+        let model = irb6700();
+        let q = [0.3, 0.2, -0.4, 0.5, 0.8, -1.0];
+        let flange = model.forward(&q);
+        let solutions = model.inverse(&flange, &q);
+        assert_eq!(solutions.len(), 8);
+        for s in &solutions {
+            let back = model.forward(s);
+            assert!((back.translation - flange.translation).length() < 1e-9);
+            assert!(back.rotation.angle_between(flange.rotation) < 1e-9);
+        }
+        assert!(solutions.iter().any(|s| {
+            s.iter()
+                .zip(&q)
+                .all(|(a, b)| crate::geometry::wrap_angle(a - b).abs() < 1e-9)
+        }));
+    }
+
+    #[test]
+    fn a_pose_far_out_of_reach_has_no_solution() {
+        let model = irb6700();
+        let far = Transform::from_parts(Vec3::new(4.0, 0.0, 1.0), Quat::IDENTITY);
+        assert!(model.inverse(&far, &[0.0; 6]).is_empty());
+    }
+}

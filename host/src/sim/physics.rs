@@ -1,0 +1,142 @@
+//! The rapier3d world behind the scene: fixed tables and obstacles, pieces as dynamic
+//! boxes, a held piece as a kinematic body that follows the tool.
+//!
+//! Settings (chosen so that a three-row wall of 0.2 m bricks settles to well under
+//! 1 mm, see tests/physics.rs): a 1/500 s step, contacts stiffened to a 200 Hz natural
+//! frequency (rapier's default is 30 Hz, which lets stacks sag by millimetres),
+//! 8 solver iterations, friction 0.7, no restitution.
+
+use rapier3d_f64::prelude::{
+    ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    RigidBodyType, SpringCoefficients,
+};
+
+use crate::geometry::{Transform, Vec3};
+
+/// Simulation step, seconds.
+pub const TIME_STEP_S: f64 = 1.0 / 500.0;
+const CONTACT_FREQUENCY_HZ: f64 = 200.0;
+const SOLVER_ITERATIONS: usize = 8;
+const FRICTION: f64 = 0.7;
+
+/// Below these speeds (m/s, rad/s) a piece counts as at rest.
+const REST_LINEAR_SPEED: f64 = 1e-3;
+const REST_ANGULAR_SPEED: f64 = 1e-2;
+/// Steps in a row at rest before the world counts as settled.
+const REST_STEPS: usize = 25;
+
+/// The physics of one run.
+pub struct Physics {
+    world: PhysicsWorld,
+}
+
+impl Physics {
+    pub fn new() -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vec3::new(0.0, 0.0, -9.81);
+        world.integration_parameters = IntegrationParameters {
+            dt: TIME_STEP_S,
+            contact_softness: SpringCoefficients::new(CONTACT_FREQUENCY_HZ, 10.0),
+            static_contact_softness: SpringCoefficients::new(2.0 * CONTACT_FREQUENCY_HZ, 10.0),
+            num_solver_iterations: SOLVER_ITERATIONS,
+            ..IntegrationParameters::default()
+        };
+        Self { world }
+    }
+
+    /// Adds a fixed box (a table, an obstacle, the floor) with centre `pose`.
+    pub fn add_fixed_box(&mut self, pose: &Transform, half_extents: Vec3) {
+        let collider = ColliderBuilder::cuboid(half_extents.x, half_extents.y, half_extents.z)
+            .position(*pose)
+            .friction(FRICTION)
+            .restitution(0.0)
+            .build();
+        self.world.colliders.insert(collider);
+    }
+
+    /// Adds a dynamic box of `mass_kg` with centre `pose`.
+    pub fn add_piece(
+        &mut self,
+        pose: &Transform,
+        half_extents: Vec3,
+        mass_kg: f64,
+    ) -> RigidBodyHandle {
+        let body = RigidBodyBuilder::dynamic().pose(*pose).build();
+        let handle = self.world.bodies.insert(body);
+        let collider = ColliderBuilder::cuboid(half_extents.x, half_extents.y, half_extents.z)
+            .mass(mass_kg)
+            .friction(FRICTION)
+            .restitution(0.0)
+            .build();
+        let PhysicsWorld {
+            colliders, bodies, ..
+        } = &mut self.world;
+        colliders.insert_with_parent(collider, handle, bodies);
+        handle
+    }
+
+    /// Where a piece is now.
+    pub fn pose_of(&self, handle: RigidBodyHandle) -> Option<Transform> {
+        self.world.bodies.get(handle).map(|body| *body.position())
+    }
+
+    /// Takes a piece out of the dynamics: it goes where the tool puts it.
+    pub fn hold(&mut self, handle: RigidBodyHandle) {
+        if let Some(body) = self.world.bodies.get_mut(handle) {
+            body.set_body_type(RigidBodyType::KinematicPositionBased, true);
+        }
+    }
+
+    /// Moves a held piece.
+    pub fn place_held(&mut self, handle: RigidBodyHandle, pose: &Transform) {
+        if let Some(body) = self.world.bodies.get_mut(handle) {
+            body.set_position(*pose, true);
+        }
+    }
+
+    /// Gives a held piece back to the dynamics, at rest.
+    pub fn release(&mut self, handle: RigidBodyHandle) {
+        if let Some(body) = self.world.bodies.get_mut(handle) {
+            body.set_body_type(RigidBodyType::Dynamic, true);
+            body.set_linvel(Vec3::ZERO, true);
+            body.set_angvel(Vec3::ZERO, true);
+        }
+    }
+
+    /// Steps until every piece is at rest, or `max_s` of simulated time has passed.
+    /// Returns the simulated time taken.
+    pub fn settle(&mut self, max_s: f64) -> f64 {
+        let max_steps = (max_s / TIME_STEP_S).ceil() as usize;
+        let mut at_rest = 0;
+        for step in 1..=max_steps {
+            self.world.step();
+            at_rest = if self.all_at_rest() { at_rest + 1 } else { 0 };
+            if at_rest >= REST_STEPS {
+                return step as f64 * TIME_STEP_S;
+            }
+        }
+        max_steps as f64 * TIME_STEP_S
+    }
+
+    /// Steps for `seconds` of simulated time, whatever happens.
+    pub fn run_for(&mut self, seconds: f64) {
+        for _ in 0..(seconds / TIME_STEP_S).ceil() as usize {
+            self.world.step();
+        }
+    }
+
+    fn all_at_rest(&self) -> bool {
+        self.world.bodies.iter().all(|(_, body)| {
+            !body.is_dynamic()
+                || body.is_sleeping()
+                || (body.linvel().length() < REST_LINEAR_SPEED
+                    && body.angvel().length() < REST_ANGULAR_SPEED)
+        })
+    }
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Self::new()
+    }
+}
