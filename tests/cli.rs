@@ -26,9 +26,7 @@ fn stderr(output: &Output) -> String {
 
 /// A scratch folder for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli").join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -57,18 +55,10 @@ fn the_reference_program_runs_by_default_and_exits_0() {
 fn json_goes_to_stdout_and_the_report_file_is_written() {
     let dir = scratch("json");
     let report_path = dir.join("report.json");
-    let output = mortar(&[
-        "run",
-        &smoke_task(),
-        "--json",
-        "--report",
-        &report_path.display().to_string(),
-    ]);
+    let output = mortar(&["run", &smoke_task(), "--json", "--report", &report_path.display().to_string()]);
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
-    let printed: serde_json::Value =
-        serde_json::from_slice(&output.stdout).expect("stdout is JSON");
-    let written: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report_path).unwrap()).unwrap();
+    let printed: serde_json::Value = serde_json::from_slice(&output.stdout).expect("stdout is JSON");
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report_path).unwrap()).unwrap();
     assert_eq!(printed, written);
     for key in [
         "executable",
@@ -84,10 +74,7 @@ fn json_goes_to_stdout_and_the_report_file_is_written() {
         assert!(printed.get(key).is_some(), "missing key {key}");
     }
     // No temporary file is left beside the report.
-    let names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(names, vec![std::ffi::OsString::from("report.json")]);
 }
 
@@ -96,34 +83,18 @@ fn a_failing_program_exits_1_and_still_writes_its_report() {
     let dir = scratch("failing");
     let program = write(&dir, "bomb.py", "x = [0] * 10**9\n");
     let report_path = dir.join("report.json").display().to_string();
-    let output = mortar(&[
-        "run",
-        &smoke_task(),
-        "--program",
-        &program,
-        "--report",
-        &report_path,
-    ]);
+    let output = mortar(&["run", &smoke_task(), "--program", &program, "--report", &report_path]);
     assert_eq!(output.status.code(), Some(1));
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report_path).unwrap()).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report_path).unwrap()).unwrap();
     assert_eq!(report["executable"], false);
-    assert!(
-        stdout(&output).contains("MemoryError"),
-        "{}",
-        stdout(&output)
-    );
+    assert!(stdout(&output).contains("MemoryError"), "{}", stdout(&output));
 }
 
 #[test]
 fn a_missing_task_file_exits_2_naming_it() {
     let output = mortar(&["run", "no/such/task.toml"]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(
-        stderr(&output).contains("no/such/task.toml: cannot read"),
-        "{}",
-        stderr(&output)
-    );
+    assert!(stderr(&output).contains("no/such/task.toml: cannot read"), "{}", stderr(&output));
 }
 
 #[test]
@@ -135,11 +106,7 @@ fn an_invalid_task_file_exits_2_naming_the_line_and_field() {
     let output = mortar(&["run", &task]);
     assert_eq!(output.status.code(), Some(2));
     let message = stderr(&output);
-    let line = broken
-        .lines()
-        .position(|l| l.contains("\"heavy\""))
-        .unwrap()
-        + 1;
+    let line = broken.lines().position(|l| l.contains("\"heavy\"")).unwrap() + 1;
     assert!(message.contains(&format!("line {line}")), "{message}");
     assert!(message.contains("mass_kg"), "{message}");
     assert!(message.contains("task.toml"), "{message}");
@@ -150,46 +117,23 @@ fn a_task_that_names_a_missing_object_exits_2_naming_the_field() {
     let dir = scratch("bad-reference");
     let original = std::fs::read_to_string(common::smoke_task_path())
         .unwrap()
-        .replace(
-            "../robots/demo-arm.toml",
-            &common::root()
-                .join("robots/demo-arm.toml")
-                .display()
-                .to_string(),
-        );
+        .replace("../robots/demo-arm.toml", &common::root().join("robots/demo-arm.toml").display().to_string());
     let broken = original.replacen("object = \"brick_2\"", "object = \"brick_7\"", 1);
     let task = write(&dir, "task.toml", &broken);
     let output = mortar(&["run", &task, "--program", &write(&dir, "p.py", "pass\n")]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(
-        stderr(&output).contains("field `targets[1].object` `brick_7` is not an object"),
-        "{}",
-        stderr(&output)
-    );
+    assert!(stderr(&output).contains("field `targets[1].object` `brick_7` is not an object"), "{}", stderr(&output));
 }
 
 #[test]
 fn a_missing_or_foreign_program_file_exits_2() {
     let output = mortar(&["run", &smoke_task(), "--program", "missing.py"]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(
-        stderr(&output).contains("missing.py: cannot read"),
-        "{}",
-        stderr(&output)
-    );
+    assert!(stderr(&output).contains("missing.py: cannot read"), "{}", stderr(&output));
     let dir = scratch("foreign");
-    let output = mortar(&[
-        "run",
-        &smoke_task(),
-        "--program",
-        &write(&dir, "prog.js", "1"),
-    ]);
+    let output = mortar(&["run", &smoke_task(), "--program", &write(&dir, "prog.js", "1")]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(
-        stderr(&output).contains("prog.js: mortar runs Python programs (.py); got .js"),
-        "{}",
-        stderr(&output)
-    );
+    assert!(stderr(&output).contains("prog.js: mortar runs Python programs (.py); got .js"), "{}", stderr(&output));
 }
 
 #[test]
@@ -210,9 +154,7 @@ fn two_runs_write_byte_identical_reports_apart_from_timing() {
         assert_eq!(output.status.code(), Some(0));
         let text = std::fs::read_to_string(&path).unwrap();
         // Drop the `timing` object, the last key of the report.
-        let cut = text
-            .find("\n  \"timing\"")
-            .expect("timing is in the report");
+        let cut = text.find("\n  \"timing\"").expect("timing is in the report");
         reports.push(text[..cut].to_owned());
     }
     assert_eq!(reports[0], reports[1]);

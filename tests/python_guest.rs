@@ -13,18 +13,14 @@ fn termination(report: &serde_json::Value) -> &serde_json::Value {
 
 #[test]
 fn the_reference_program_of_the_smoke_task_meets_every_condition() {
-    let source =
-        std::fs::read_to_string(common::root().join("tasks/00-pick-and-place.py")).unwrap();
+    let source = std::fs::read_to_string(common::root().join("tasks/00-pick-and-place.py")).unwrap();
     let report = report_of(&source);
     assert_eq!(report["executable"], true);
     assert_eq!(report["condition_recall"], 1.0);
     assert_eq!(errors(&report), vec![]);
     assert_eq!(report["trace"].as_array().map(Vec::len), Some(32));
     assert!(report["working_time_s"].as_f64().unwrap() > 10.0);
-    assert_eq!(
-        report["output"],
-        "placed brick_1 (step 1)\nplaced brick_2 (step 2)\nplaced brick_3 (step 3)\n"
-    );
+    assert_eq!(report["output"], "placed brick_1 (step 1)\nplaced brick_2 (step 2)\nplaced brick_3 (step 3)\n");
 }
 
 #[test]
@@ -43,23 +39,10 @@ fn a_syntax_error_is_reported_as_syntax_with_its_line() {
 fn an_uncaught_exception_ends_the_run_with_a_traceback_and_line() {
     let report = report_of("x = 1\n\ndef f():\n    return 1 / 0\n\nf()\n");
     assert_eq!(report["executable"], false);
-    assert_eq!(
-        errors(&report),
-        vec![(
-            "runtime".into(),
-            Some(4),
-            "ZeroDivisionError: division by zero".into()
-        )]
-    );
+    assert_eq!(errors(&report), vec![("runtime".into(), Some(4), "ZeroDivisionError: division by zero".into())]);
     let traceback = termination(&report)["traceback"].as_str().unwrap();
-    assert!(
-        traceback.starts_with("Traceback (most recent call last):"),
-        "{traceback}"
-    );
-    assert!(
-        traceback.contains("line 6") && traceback.contains("line 4"),
-        "{traceback}"
-    );
+    assert!(traceback.starts_with("Traceback (most recent call last):"), "{traceback}");
+    assert!(traceback.contains("line 6") && traceback.contains("line 4"), "{traceback}");
 }
 
 #[test]
@@ -73,26 +56,17 @@ fn poses_are_lists_so_arithmetic_on_them_works_and_tuples_are_accepted() {
     );
     assert_eq!(report["executable"], true, "{report:#}");
     assert_eq!(report["output"], "0.8 [0.8, -0.8, 0.4]\n");
-    assert_eq!(
-        report["trace"][1]["arguments"]["object_position"],
-        serde_json::json!([0.6, -0.8, 0.8, 0.0, 0.0, 0.0])
-    );
+    assert_eq!(report["trace"][1]["arguments"]["object_position"], serde_json::json!([0.6, -0.8, 0.8, 0.0, 0.0, 0.0]));
 }
 
 #[test]
 fn keyword_arguments_bind_by_the_paper_parameter_names() {
-    let report = report_of(
-        "p = get_place_position(object_name='brick_1', assembly_order=1)\nprint(p[:3])\n",
-    );
+    let report = report_of("p = get_place_position(object_name='brick_1', assembly_order=1)\nprint(p[:3])\n");
     assert_eq!(report["output"], "[0.7, 0.8, 0.5]\n");
     let report = report_of("get_place_position(1, 'brick_1', colour='red')\n");
     let errors = errors(&report);
     assert_eq!(errors[0].0, "runtime");
-    assert!(
-        errors[0].2.contains("unexpected keyword argument 'colour'"),
-        "{}",
-        errors[0].2
-    );
+    assert!(errors[0].2.contains("unexpected keyword argument 'colour'"), "{}", errors[0].2);
 }
 
 #[test]
@@ -108,17 +82,8 @@ fn an_unknown_object_name_is_an_action_error_that_lists_the_valid_names() {
     let report = report_of("p = get_pick_position('brick_9')\n");
     let errors = errors(&report);
     assert_eq!(errors.len(), 1, "{errors:?}");
-    assert_eq!(
-        (errors[0].0.as_str(), errors[0].1),
-        ("wrong_parameter", Some(1))
-    );
-    assert!(
-        errors[0]
-            .2
-            .contains("valid object names: brick_1, brick_2, brick_3"),
-        "{}",
-        errors[0].2
-    );
+    assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(1)));
+    assert!(errors[0].2.contains("valid object names: brick_1, brick_2, brick_3"), "{}", errors[0].2);
     assert_eq!(report["trace"][0]["error"]["kind"], "unknown_object");
 }
 
@@ -129,10 +94,7 @@ fn an_action_error_raises_a_python_exception_the_program_can_catch() {
     );
     assert_eq!(report["executable"], true);
     let output = report["output"].as_str().unwrap();
-    assert!(
-        output.starts_with("caught: fly_to refused (not supported): fly_to() needs a UAV"),
-        "{output}"
-    );
+    assert!(output.starts_with("caught: fly_to refused (not supported): fly_to() needs a UAV"), "{output}");
     assert!(output.contains("is a fixed arm"), "{output}");
     // The refusal still counts, as a wrong action.
     assert_eq!(errors(&report)[0].0, "wrong_action");
@@ -143,23 +105,13 @@ fn a_pose_of_five_values_is_a_clear_wrong_parameter() {
     let report = report_of("move_to([1, 2, 3, 4, 5])\n");
     let errors = errors(&report);
     assert_eq!(errors.len(), 1);
-    assert_eq!(
-        (errors[0].0.as_str(), errors[0].1),
-        ("wrong_parameter", Some(1))
-    );
-    assert!(
-        errors[0].2.contains("must have 6 numbers, got 5"),
-        "{}",
-        errors[0].2
-    );
+    assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(1)));
+    assert!(errors[0].2.contains("must have 6 numbers, got 5"), "{}", errors[0].2);
 }
 
 #[test]
 fn nan_and_huge_coordinates_are_refused_before_any_motion() {
-    for (value, expected) in [
-        ("float('nan')", "X is NaN"),
-        ("1e308", "X = 1e308 is outside"),
-    ] {
+    for (value, expected) in [("float('nan')", "X is NaN"), ("1e308", "X = 1e308 is outside")] {
         let report = report_of(&format!("move_to([{value}, 0, 1, 0, 0, 0])\n"));
         let errors = errors(&report);
         assert_eq!(errors.len(), 1, "{errors:?}");
@@ -172,9 +124,8 @@ fn nan_and_huge_coordinates_are_refused_before_any_motion() {
 
 #[test]
 fn math_and_json_can_be_imported() {
-    let report = report_of(
-        "import math\nimport json\nprint(json.dumps({'r': round(math.sqrt(2), 4), 'pi': math.pi > 3}))\n",
-    );
+    let report =
+        report_of("import math\nimport json\nprint(json.dumps({'r': round(math.sqrt(2), 4), 'pi': math.pi > 3}))\n");
     assert_eq!(report["output"], "{\"r\": 1.4142, \"pi\": true}\n");
 }
 
@@ -188,21 +139,15 @@ fn files_environment_and_clocks_raise_permission_error() {
         "from pathlib import Path\nPath('/etc/hostname').read_text()",
     ];
     for case in cases {
-        let source = format!(
-            "try:\n    {}\nexcept PermissionError:\n    print('refused')\n",
-            case.replace('\n', "\n    ")
-        );
+        let source =
+            format!("try:\n    {}\nexcept PermissionError:\n    print('refused')\n", case.replace('\n', "\n    "));
         let report = report_of(&source);
         assert_eq!(report["output"], "refused\n", "{case}: {report:#}");
         // Uncaught, it ends the run as a runtime error.
         let report = report_of(&format!("{case}\n"));
         let errors = errors(&report);
         assert_eq!(errors[0].0, "runtime", "{case}");
-        assert!(
-            errors[0].2.starts_with("PermissionError"),
-            "{case}: {}",
-            errors[0].2
-        );
+        assert!(errors[0].2.starts_with("PermissionError"), "{case}: {}", errors[0].2);
     }
 }
 
@@ -220,13 +165,6 @@ fn print_output_is_captured_and_bounded() {
 fn unknown_names_are_name_errors_not_host_calls() {
     let report = report_of("teleport([0, 0, 0])\n");
     let errors = errors(&report);
-    assert_eq!(
-        errors,
-        vec![(
-            "runtime".into(),
-            Some(1),
-            "NameError: name 'teleport' is not defined".into()
-        )]
-    );
+    assert_eq!(errors, vec![("runtime".into(), Some(1), "NameError: name 'teleport' is not defined".into())]);
     assert_eq!(report["host_calls"], 0);
 }

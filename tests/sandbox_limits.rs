@@ -42,37 +42,21 @@ fn a_string_memory_bomb_is_stopped_naming_memory() {
 
 #[test]
 fn memory_that_grows_step_by_step_hits_the_store_limit() {
-    let limits = Limits {
-        memory_bytes: 64 << 20,
-        ..Limits::default()
-    };
-    let (report, message) = runtime_error(
-        "x = []\nwhile True:\n    x.append('abcdefgh' * 1000)\n",
-        limits,
-    );
+    let limits = Limits { memory_bytes: 64 << 20, ..Limits::default() };
+    let (report, message) = runtime_error("x = []\nwhile True:\n    x.append('abcdefgh' * 1000)\n", limits);
     assert_eq!(report["termination"]["kind"], "out_of_memory");
-    assert!(
-        message.contains("ran out of memory: the limit is 64 MiB"),
-        "{message}"
-    );
+    assert!(message.contains("ran out of memory: the limit is 64 MiB"), "{message}");
 }
 
 #[test]
 fn deep_recursion_ends_as_a_runtime_error() {
-    let (_, message) = runtime_error(
-        "def f(n):\n    return f(n + 1)\n\nf(0)\n",
-        Limits::default(),
-    );
+    let (_, message) = runtime_error("def f(n):\n    return f(n + 1)\n\nf(0)\n", Limits::default());
     assert!(message.starts_with("RecursionError"), "{message}");
 }
 
 #[test]
 fn the_wall_clock_deadline_backs_up_fuel() {
-    let limits = Limits {
-        fuel: u64::MAX / 2,
-        deadline_ms: 100,
-        ..Limits::default()
-    };
+    let limits = Limits { fuel: u64::MAX / 2, deadline_ms: 100, ..Limits::default() };
     let (report, message) = runtime_error("while True:\n    pass\n", limits);
     assert_eq!(report["termination"]["kind"], "deadline");
     assert!(message.contains("deadline of 100 ms"), "{message}");
@@ -80,17 +64,10 @@ fn the_wall_clock_deadline_backs_up_fuel() {
 
 #[test]
 fn the_number_of_robot_calls_is_capped() {
-    let limits = Limits {
-        max_host_calls: 10,
-        ..Limits::default()
-    };
-    let (report, message) =
-        runtime_error("while True:\n    get_pick_position('brick_1')\n", limits);
+    let limits = Limits { max_host_calls: 10, ..Limits::default() };
+    let (report, message) = runtime_error("while True:\n    get_pick_position('brick_1')\n", limits);
     assert_eq!(report["termination"]["kind"], "host_call_limit");
-    assert!(
-        message.contains("more than 10 robot API calls"),
-        "{message}"
-    );
+    assert!(message.contains("more than 10 robot API calls"), "{message}");
     assert_eq!(report["trace"].as_array().map(Vec::len), Some(10));
 }
 
@@ -104,14 +81,10 @@ fn the_host_keeps_working_after_a_trap() {
 
 #[test]
 fn the_same_program_gives_the_same_report_apart_from_timing() {
-    let source =
-        std::fs::read_to_string(common::root().join("tasks/00-pick-and-place.py")).unwrap();
+    let source = std::fs::read_to_string(common::root().join("tasks/00-pick-and-place.py")).unwrap();
     let first = common::without_timing(report_json(&run_with(&source, Limits::default())));
     let second = common::without_timing(report_json(&run_with(&source, Limits::default())));
-    assert_eq!(
-        serde_json::to_string(&first).unwrap(),
-        serde_json::to_string(&second).unwrap()
-    );
+    assert_eq!(serde_json::to_string(&first).unwrap(), serde_json::to_string(&second).unwrap());
     // Fuel, too, is the same from run to run: the guest's random source and clocks are fixed.
     assert!(first["fuel_consumed"].as_u64().unwrap() > 0);
 }
@@ -129,9 +102,6 @@ fn a_component_that_imports_the_filesystem_is_refused_naming_the_import() {
         panic!("a component importing wasi:filesystem was accepted");
     };
     let error = error.to_string();
-    assert!(
-        error.contains("wasi:filesystem/types@0.2.6, wasi:sockets/tcp@0.2.6"),
-        "{error}"
-    );
+    assert!(error.contains("wasi:filesystem/types@0.2.6, wasi:sockets/tcp@0.2.6"), "{error}");
     assert!(error.contains("does not grant"), "{error}");
 }

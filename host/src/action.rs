@@ -86,10 +86,7 @@ impl ActionErrorKind {
     /// Whether the refusal is a wrong action (the call should not have been made at all,
     /// or not now) rather than a wrong parameter (the call was right, a value was wrong).
     pub fn is_wrong_action(self) -> bool {
-        matches!(
-            self,
-            ActionErrorKind::NotSupported | ActionErrorKind::GraspFailed
-        )
+        matches!(self, ActionErrorKind::NotSupported | ActionErrorKind::GraspFailed)
     }
 
     pub fn describe(self) -> &'static str {
@@ -115,10 +112,7 @@ pub struct ActionError {
 
 impl ActionError {
     pub fn new(kind: ActionErrorKind, message: impl Into<String>) -> Self {
-        Self {
-            kind,
-            message: message.into(),
-        }
+        Self { kind, message: message.into() }
     }
 
     pub fn invalid_argument(message: impl Into<String>) -> Self {

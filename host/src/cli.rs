@@ -19,11 +19,7 @@ const EXIT_FAILED: u8 = 1;
 const EXIT_BAD_INPUT: u8 = 2;
 
 #[derive(Parser)]
-#[command(
-    name = "mortar",
-    version,
-    about = "A WebAssembly sandbox for LLM-written robot programs"
-)]
+#[command(name = "mortar", version, about = "A WebAssembly sandbox for LLM-written robot programs")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -73,19 +69,11 @@ pub struct SandboxArgs {
 
 impl SandboxArgs {
     fn limits(&self) -> Limits {
-        Limits {
-            fuel: self.fuel,
-            memory_bytes: self.memory_mib.saturating_mul(1 << 20),
-            ..Limits::default()
-        }
+        Limits { fuel: self.fuel, memory_bytes: self.memory_mib.saturating_mul(1 << 20), ..Limits::default() }
     }
 
     fn cache_dir(&self) -> Option<PathBuf> {
-        if self.no_cache {
-            None
-        } else {
-            self.cache_dir.clone().or_else(Sandbox::default_cache_dir)
-        }
+        if self.no_cache { None } else { self.cache_dir.clone().or_else(Sandbox::default_cache_dir) }
     }
 }
 
@@ -108,10 +96,7 @@ fn run_command(args: &RunArgs) -> ExitCode {
         Ok(task) => task,
         Err(error) => return bad_input(error),
     };
-    let program_path = args
-        .program
-        .clone()
-        .unwrap_or_else(|| task.reference_program());
+    let program_path = args.program.clone().unwrap_or_else(|| task.reference_program());
     let program = match Program::load(&program_path) {
         Ok(program) => program,
         Err(error) => return bad_input(error),
@@ -132,19 +117,12 @@ fn run_command(args: &RunArgs) -> ExitCode {
     if let Some(path) = &args.report
         && let Err(error) = crate::atomic_write::write(path, json.as_bytes())
     {
-        return bad_input(format!(
-            "{}: cannot write the report: {error}",
-            path.display()
-        ));
+        return bad_input(format!("{}: cannot write the report: {error}", path.display()));
     }
     if args.json {
         print!("{json}");
     } else {
         print!("{}", summary::render(&report, args.report.as_deref()));
     }
-    if report.task_met() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(EXIT_FAILED)
-    }
+    if report.task_met() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_FAILED) }
 }

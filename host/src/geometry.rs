@@ -33,8 +33,7 @@ impl Position {
 
     /// Euclidean distance to `other`.
     pub fn distance(&self, other: &Position) -> f64 {
-        ((self.x - other.x).powi(2) + (self.y - other.y).powi(2) + (self.z - other.z).powi(2))
-            .sqrt()
+        ((self.x - other.x).powi(2) + (self.y - other.y).powi(2) + (self.z - other.z).powi(2)).sqrt()
     }
 
     pub fn as_array(&self) -> [f64; 3] {
@@ -44,14 +43,7 @@ impl Position {
 
 impl Pose {
     pub fn from_array(v: [f64; 6]) -> Self {
-        Self {
-            x: v[0],
-            y: v[1],
-            z: v[2],
-            yaw: v[3],
-            pitch: v[4],
-            roll: v[5],
-        }
+        Self { x: v[0], y: v[1], z: v[2], yaw: v[3], pitch: v[4], roll: v[5] }
     }
 
     pub fn as_array(&self) -> [f64; 6] {
@@ -64,22 +56,15 @@ impl Pose {
 
     /// The largest difference of the three angles to `other`, each wrapped to [-π, π].
     pub fn max_angle_difference(&self, other: &Pose) -> f64 {
-        [
-            self.yaw - other.yaw,
-            self.pitch - other.pitch,
-            self.roll - other.roll,
-        ]
-        .into_iter()
-        .map(|d| wrap_angle(d).abs())
-        .fold(0.0, f64::max)
+        [self.yaw - other.yaw, self.pitch - other.pitch, self.roll - other.roll]
+            .into_iter()
+            .map(|d| wrap_angle(d).abs())
+            .fold(0.0, f64::max)
     }
 
     /// This pose moved by `dz` metres along the world Z axis.
     pub fn raised(&self, dz: f64) -> Pose {
-        Pose {
-            z: self.z + dz,
-            ..*self
-        }
+        Pose { z: self.z + dz, ..*self }
     }
 }
 
@@ -87,11 +72,7 @@ impl Pose {
 pub fn wrap_angle(angle: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let wrapped = angle.rem_euclid(two_pi);
-    if wrapped > std::f64::consts::PI {
-        wrapped - two_pi
-    } else {
-        wrapped
-    }
+    if wrapped > std::f64::consts::PI { wrapped - two_pi } else { wrapped }
 }
 
 /// Checks that every value is finite and within [`MAX_COORDINATE_M`]; the error names
@@ -99,14 +80,10 @@ pub fn wrap_angle(angle: f64) -> f64 {
 pub fn check_finite(fields: &[(&str, f64)]) -> Result<(), String> {
     for (name, value) in fields {
         if !value.is_finite() {
-            return Err(format!(
-                "{name} is {value}; every value must be a finite number"
-            ));
+            return Err(format!("{name} is {value}; every value must be a finite number"));
         }
         if value.abs() > MAX_COORDINATE_M {
-            return Err(format!(
-                "{name} = {value:e} is outside ±{MAX_COORDINATE_M} (metres or radians)"
-            ));
+            return Err(format!("{name} = {value:e} is outside ±{MAX_COORDINATE_M} (metres or radians)"));
         }
     }
     Ok(())
@@ -162,14 +139,7 @@ impl Pose {
     pub fn from_transform(transform: &Transform) -> Self {
         let (yaw, pitch, roll) = transform.rotation.to_euler(EulerRot::ZYX);
         let t = transform.translation;
-        Self {
-            x: t.x,
-            y: t.y,
-            z: t.z,
-            yaw,
-            pitch,
-            roll,
-        }
+        Self { x: t.x, y: t.y, z: t.z, yaw, pitch, roll }
     }
 
     /// The angle between this pose's orientation and `other`'s, radians.

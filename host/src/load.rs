@@ -8,27 +8,17 @@ use serde::de::DeserializeOwned;
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     #[error("{}: cannot read: {source}", path.display())]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Read { path: PathBuf, source: std::io::Error },
     /// The TOML message already carries the line, column and field.
     #[error("{}: {message}", path.display())]
     Parse { path: PathBuf, message: String },
     #[error("{}: field `{field}` {problem}", path.display())]
-    Invalid {
-        path: PathBuf,
-        field: String,
-        problem: String,
-    },
+    Invalid { path: PathBuf, field: String, problem: String },
 }
 
 /// Reads a file to a string, naming the file on failure.
 pub fn text_file(path: &Path) -> Result<String, LoadError> {
-    std::fs::read_to_string(path).map_err(|source| LoadError::Read {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::read_to_string(path).map_err(|source| LoadError::Read { path: path.to_path_buf(), source })
 }
 
 /// Reads and deserializes a TOML file.

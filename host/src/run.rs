@@ -34,24 +34,14 @@ impl Program {
         if extension != "py" {
             return Err(ProgramError::UnsupportedKind {
                 path: path.to_path_buf(),
-                kind: if extension.is_empty() {
-                    "a file without extension".into()
-                } else {
-                    format!(".{extension}")
-                },
+                kind: if extension.is_empty() { "a file without extension".into() } else { format!(".{extension}") },
             });
         }
-        Ok(Self {
-            path: path.to_path_buf(),
-            source: load::text_file(path)?,
-        })
+        Ok(Self { path: path.to_path_buf(), source: load::text_file(path)? })
     }
 
     fn filename(&self) -> String {
-        self.path.file_name().map_or_else(
-            || "program.py".to_owned(),
-            |n| n.to_string_lossy().into_owned(),
-        )
+        self.path.file_name().map_or_else(|| "program.py".to_owned(), |n| n.to_string_lossy().into_owned())
     }
 }
 
@@ -78,35 +68,17 @@ impl Run {
             limits: &self.limits,
             output: &api.output.text,
             output_dropped_bytes: api.output.dropped_bytes,
-            timing: Timing {
-                sandbox: self.outcome.timing.clone(),
-                total_ms: self.total_ms,
-            },
+            timing: Timing { sandbox: self.outcome.timing.clone(), total_ms: self.total_ms },
         })
     }
 }
 
 /// Runs `program` on `task` in `sandbox`.
-pub fn run(
-    sandbox: &Sandbox,
-    task: Task,
-    program: Program,
-    limits: Limits,
-) -> Result<Run, SandboxError> {
+pub fn run(sandbox: &Sandbox, task: Task, program: Program, limits: Limits) -> Result<Run, SandboxError> {
     let started = Instant::now();
-    let api = ApiHost::new(
-        Cell::new(&task),
-        limits.max_host_calls,
-        limits.max_output_bytes,
-    );
+    let api = ApiHost::new(Cell::new(&task), limits.max_host_calls, limits.max_output_bytes);
     let mut outcome = sandbox.run_python(&program.source, &program.filename(), api, &limits)?;
     outcome.api.cell.finish();
     let total_ms = started.elapsed().as_secs_f64() * 1000.0;
-    Ok(Run {
-        task,
-        program,
-        limits,
-        outcome,
-        total_ms,
-    })
+    Ok(Run { task, program, limits, outcome, total_ms })
 }

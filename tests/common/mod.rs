@@ -38,10 +38,7 @@ pub fn sandbox() -> &'static Sandbox {
 
 /// Runs `source` on the smoke task with `limits`.
 pub fn run_with(source: &str, limits: Limits) -> Run {
-    let program = Program {
-        path: PathBuf::from("program.py"),
-        source: source.to_owned(),
-    };
+    let program = Program { path: PathBuf::from("program.py"), source: source.to_owned() };
     run::run(sandbox(), smoke_task(), program, limits).expect("the sandbox runs the program")
 }
 

@@ -23,58 +23,19 @@ struct Function {
 }
 
 const FUNCTIONS: &[Function] = &[
-    Function {
-        name: "get_area_position",
-        params: &[("area_name", Kind::Name)],
-    },
-    Function {
-        name: "get_pick_position",
-        params: &[("object_name", Kind::Name)],
-    },
-    Function {
-        name: "get_place_position",
-        params: &[("assembly_order", Kind::Order), ("object_name", Kind::Name)],
-    },
-    Function {
-        name: "move_to",
-        params: &[("object_position", Kind::Pose)],
-    },
-    Function {
-        name: "move_joints",
-        params: &[("object_position", Kind::Pose)],
-    },
-    Function {
-        name: "go_home",
-        params: &[],
-    },
-    Function {
-        name: "close_gripper",
-        params: &[],
-    },
-    Function {
-        name: "open_gripper",
-        params: &[],
-    },
-    Function {
-        name: "turn_on_suction_pump",
-        params: &[],
-    },
-    Function {
-        name: "turn_off_suction_pump",
-        params: &[],
-    },
-    Function {
-        name: "check_gripper",
-        params: &[],
-    },
-    Function {
-        name: "navigate_to",
-        params: &[("area_position", Kind::Position)],
-    },
-    Function {
-        name: "fly_to",
-        params: &[("area_position", Kind::Position)],
-    },
+    Function { name: "get_area_position", params: &[("area_name", Kind::Name)] },
+    Function { name: "get_pick_position", params: &[("object_name", Kind::Name)] },
+    Function { name: "get_place_position", params: &[("assembly_order", Kind::Order), ("object_name", Kind::Name)] },
+    Function { name: "move_to", params: &[("object_position", Kind::Pose)] },
+    Function { name: "move_joints", params: &[("object_position", Kind::Pose)] },
+    Function { name: "go_home", params: &[] },
+    Function { name: "close_gripper", params: &[] },
+    Function { name: "open_gripper", params: &[] },
+    Function { name: "turn_on_suction_pump", params: &[] },
+    Function { name: "turn_off_suction_pump", params: &[] },
+    Function { name: "check_gripper", params: &[] },
+    Function { name: "navigate_to", params: &[("area_position", Kind::Position)] },
+    Function { name: "fly_to", params: &[("area_position", Kind::Position)] },
 ];
 
 /// Whether `name` is a robot function.
@@ -99,11 +60,7 @@ enum Arg {
 }
 
 /// Calls the robot function `name` with Python arguments.
-pub fn call(
-    name: &str,
-    args: &[MontyObject],
-    kwargs: &[(MontyObject, MontyObject)],
-) -> Result<MontyObject, CallError> {
+pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObject)]) -> Result<MontyObject, CallError> {
     let Some(function) = FUNCTIONS.iter().find(|function| function.name == name) else {
         return Err(CallError::Python(MontyException::new(
             ExcType::NameError,
@@ -146,22 +103,13 @@ fn bind(
     slots.resize(arity, None);
     for (key, value) in kwargs {
         let MontyObject::String(key) = key else {
-            return Err(type_error(format!(
-                "{}() keywords must be strings",
-                function.name
-            )));
+            return Err(type_error(format!("{}() keywords must be strings", function.name)));
         };
         let Some(index) = function.params.iter().position(|(param, _)| param == key) else {
-            return Err(type_error(format!(
-                "{}() got an unexpected keyword argument '{key}'",
-                function.name
-            )));
+            return Err(type_error(format!("{}() got an unexpected keyword argument '{key}'", function.name)));
         };
         if slots[index].is_some() {
-            return Err(type_error(format!(
-                "{}() got multiple values for argument '{key}'",
-                function.name
-            )));
+            return Err(type_error(format!("{}() got multiple values for argument '{key}'", function.name)));
         }
         slots[index] = Some(value.clone());
     }
@@ -169,12 +117,7 @@ fn bind(
         .into_iter()
         .zip(function.params)
         .map(|(slot, (param, _))| {
-            slot.ok_or_else(|| {
-                type_error(format!(
-                    "{}() missing required argument: '{param}'",
-                    function.name
-                ))
-            })
+            slot.ok_or_else(|| type_error(format!("{}() missing required argument: '{param}'", function.name)))
         })
         .collect()
 }
@@ -202,9 +145,7 @@ fn dispatch(name: &str, args: &[Arg]) -> Result<MontyObject, ActionError> {
         ("check_gripper", []) => none(effector::check_gripper()),
         ("navigate_to", [Arg::Position(position)]) => none(mobility::navigate_to(*position)),
         ("fly_to", [Arg::Position(position)]) => none(mobility::fly_to(*position)),
-        _ => Err(ActionError::InvalidArgument(format!(
-            "{name}(): the interpreter has no binding for these arguments"
-        ))),
+        _ => Err(ActionError::InvalidArgument(format!("{name}(): the interpreter has no binding for these arguments"))),
     }
 }
 
@@ -220,8 +161,5 @@ pub fn exception_for(function: &str, error: &ActionError) -> MontyException {
         ActionError::NotSupported(m) => (ExcType::NotImplementedError, "not supported", m),
         ActionError::GraspFailed(m) => (ExcType::RuntimeError, "grasp failed", m),
     };
-    MontyException::new(
-        exc_type,
-        Some(format!("{function} refused ({case}): {message}")),
-    )
+    MontyException::new(exc_type, Some(format!("{function} refused ({case}): {message}")))
 }

@@ -13,18 +13,11 @@ fn numbers(value: &MontyObject, expected: usize, what: &str) -> Result<Vec<f64>,
     let items = match value {
         MontyObject::List(items) | MontyObject::Tuple(items) => items,
         other => {
-            return Err(format!(
-                "{what} must be a list of {expected} numbers, got {}",
-                type_name(other)
-            ));
+            return Err(format!("{what} must be a list of {expected} numbers, got {}", type_name(other)));
         }
     };
     if items.len() != expected {
-        return Err(format!(
-            "{what} must have {expected} numbers, got {} ({})",
-            items.len(),
-            value
-        ));
+        return Err(format!("{what} must have {expected} numbers, got {} ({})", items.len(), value));
     }
     items
         .iter()
@@ -33,10 +26,7 @@ fn numbers(value: &MontyObject, expected: usize, what: &str) -> Result<Vec<f64>,
             MontyObject::Float(number) => Ok(*number),
             #[allow(clippy::cast_precision_loss)]
             MontyObject::Int(number) => Ok(*number as f64),
-            other => Err(format!(
-                "{what}[{index}] must be a number, got {}",
-                type_name(other)
-            )),
+            other => Err(format!("{what}[{index}] must be a number, got {}", type_name(other))),
         })
         .collect()
 }
@@ -44,24 +34,13 @@ fn numbers(value: &MontyObject, expected: usize, what: &str) -> Result<Vec<f64>,
 /// A pose from `[X, Y, Z, Yaw, Pitch, Roll]`.
 pub fn pose(value: &MontyObject) -> Result<Pose, ConvertError> {
     let v = numbers(value, 6, "a pose [X, Y, Z, Yaw, Pitch, Roll]")?;
-    Ok(Pose {
-        x: v[0],
-        y: v[1],
-        z: v[2],
-        yaw: v[3],
-        pitch: v[4],
-        roll: v[5],
-    })
+    Ok(Pose { x: v[0], y: v[1], z: v[2], yaw: v[3], pitch: v[4], roll: v[5] })
 }
 
 /// A position from `[X, Y, Z]`.
 pub fn position(value: &MontyObject) -> Result<Position, ConvertError> {
     let v = numbers(value, 3, "a position [X, Y, Z]")?;
-    Ok(Position {
-        x: v[0],
-        y: v[1],
-        z: v[2],
-    })
+    Ok(Position { x: v[0], y: v[1], z: v[2] })
 }
 
 /// A string argument.
@@ -77,9 +56,7 @@ pub fn integer(value: &MontyObject, what: &str) -> Result<i64, ConvertError> {
     match value {
         MontyObject::Int(number) => Ok(*number),
         #[allow(clippy::cast_possible_truncation)]
-        MontyObject::Float(number) if number.fract() == 0.0 && number.abs() < 9.0e15 => {
-            Ok(*number as i64)
-        }
+        MontyObject::Float(number) if number.fract() == 0.0 && number.abs() < 9.0e15 => Ok(*number as i64),
         other => Err(format!("{what} must be an integer, got {other}")),
     }
 }

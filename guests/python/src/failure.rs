@@ -26,12 +26,7 @@ pub fn from_exception(exception: &MontyException, raised_by_action: bool) -> Fai
 
 /// The line of the innermost frame that has one.
 fn innermost_line(exception: &MontyException) -> Option<u32> {
-    exception
-        .traceback()
-        .iter()
-        .rev()
-        .map(|frame| frame.start.line)
-        .find(|line| *line > 0)
+    exception.traceback().iter().rev().map(|frame| frame.start.line).find(|line| *line > 0)
 }
 
 /// The exception's summary, with a note where wasm32's limits explain it: a size
@@ -39,12 +34,6 @@ fn innermost_line(exception: &MontyException) -> Option<u32> {
 fn explain(exception: &MontyException) -> String {
     let summary = exception.summary();
     let oversized = exception.exc_type() == ExcType::OverflowError
-        && exception
-            .message()
-            .is_some_and(|m| m.contains("index-sized integer"));
-    if oversized {
-        format!("{summary} (the size asked for is beyond the sandbox's memory)")
-    } else {
-        summary
-    }
+        && exception.message().is_some_and(|m| m.contains("index-sized integer"));
+    if oversized { format!("{summary} (the size asked for is beyond the sandbox's memory)") } else { summary }
 }

@@ -3,8 +3,8 @@
 
 use monty::{MontyRun, RunProgress};
 use monty_types::{
-    CompileOptions, ExcType, ExtFunctionResult, MontyException, MontyObject, NameLookupResult,
-    PrintWriter, ResourceLimits, ResourceTracker,
+    CompileOptions, ExcType, ExtFunctionResult, MontyException, MontyObject, NameLookupResult, PrintWriter,
+    ResourceLimits, ResourceTracker,
 };
 
 use crate::api::{self, CallError};
@@ -52,20 +52,13 @@ fn drive(
         max_suspensions: usize::MAX,
         ..ResourceLimits::default()
     };
-    let mut progress = runner.start(
-        Vec::new(),
-        ResourceTracker::new(limits),
-        PrintWriter::Callback(printer),
-    )?;
+    let mut progress = runner.start(Vec::new(), ResourceTracker::new(limits), PrintWriter::Callback(printer))?;
     loop {
         progress = match progress {
             RunProgress::Complete(_) => return Ok(()),
             RunProgress::NameLookup(lookup) => {
                 let answer = if api::is_robot_function(&lookup.name) {
-                    NameLookupResult::Value(MontyObject::Function {
-                        name: lookup.name.clone(),
-                        docstring: None,
-                    })
+                    NameLookupResult::Value(MontyObject::Function { name: lookup.name.clone(), docstring: None })
                 } else {
                     NameLookupResult::Undefined
                 };
@@ -78,10 +71,7 @@ fn drive(
                     Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
                     Err(CallError::Action(error)) => {
                         let exception = api::exception_for(&call.function_name, &error);
-                        *last_refusal = Some(LastRefusal {
-                            summary: exception.summary(),
-                            error,
-                        });
+                        *last_refusal = Some(LastRefusal { summary: exception.summary(), error });
                         ExtFunctionResult::Error(exception)
                     }
                 };
@@ -95,16 +85,11 @@ fn drive(
                         call.function_call
                     )),
                 );
-                call.resume(
-                    ExtFunctionResult::Error(denied),
-                    PrintWriter::Callback(printer),
-                )?
+                call.resume(ExtFunctionResult::Error(denied), PrintWriter::Callback(printer))?
             }
             RunProgress::ResolveFutures(pending) => {
-                let unsupported = MontyException::new(
-                    ExcType::RuntimeError,
-                    Some("async robot calls are not supported".to_owned()),
-                );
+                let unsupported =
+                    MontyException::new(ExcType::RuntimeError, Some("async robot calls are not supported".to_owned()));
                 pending.abort(unsupported, PrintWriter::Callback(printer))?
             }
         };

@@ -13,11 +13,7 @@ pub struct CapturedOutput {
 
 impl CapturedOutput {
     pub fn new(limit: usize) -> Self {
-        Self {
-            text: String::new(),
-            dropped_bytes: 0,
-            limit,
-        }
+        Self { text: String::new(), dropped_bytes: 0, limit }
     }
 
     fn append(&mut self, text: &str) {

@@ -6,10 +6,7 @@ use crate::sandbox::bindings::mortar::robot::mobility::Host;
 use crate::sandbox::bindings::mortar::robot::types::{ActionError, Position};
 
 impl Host for ApiHost {
-    fn navigate_to(
-        &mut self,
-        area_position: Position,
-    ) -> wasmtime::Result<Result<(), ActionError>> {
+    fn navigate_to(&mut self, area_position: Position) -> wasmtime::Result<Result<(), ActionError>> {
         self.perform_unit(Action::NavigateTo(position_from_wit(area_position)))
     }
 

@@ -47,15 +47,10 @@ impl ApiHost {
     }
 
     /// Counts the call (stopping the run past the cap), performs it, advances the clock.
-    fn perform(
-        &mut self,
-        action: Action,
-    ) -> wasmtime::Result<Result<ActionValue, wit::ActionError>> {
+    fn perform(&mut self, action: Action) -> wasmtime::Result<Result<ActionValue, wit::ActionError>> {
         self.host_calls += 1;
         if self.host_calls > self.max_host_calls {
-            return Err(wasmtime::Error::new(HostCallLimitExceeded(
-                self.max_host_calls,
-            )));
+            return Err(wasmtime::Error::new(HostCallLimitExceeded(self.max_host_calls)));
         }
         let result = self.cell.perform(action);
         self.clock.set_seconds(self.cell.clock_s());
@@ -98,39 +93,17 @@ pub(crate) fn from_wit_error(error: wit::ActionError) -> ActionError {
 }
 
 fn pose_from_wit(pose: wit::Pose) -> Pose {
-    Pose {
-        x: pose.x,
-        y: pose.y,
-        z: pose.z,
-        yaw: pose.yaw,
-        pitch: pose.pitch,
-        roll: pose.roll,
-    }
+    Pose { x: pose.x, y: pose.y, z: pose.z, yaw: pose.yaw, pitch: pose.pitch, roll: pose.roll }
 }
 
 fn pose_to_wit(pose: Pose) -> wit::Pose {
-    wit::Pose {
-        x: pose.x,
-        y: pose.y,
-        z: pose.z,
-        yaw: pose.yaw,
-        pitch: pose.pitch,
-        roll: pose.roll,
-    }
+    wit::Pose { x: pose.x, y: pose.y, z: pose.z, yaw: pose.yaw, pitch: pose.pitch, roll: pose.roll }
 }
 
 fn position_from_wit(position: wit::Position) -> Position {
-    Position {
-        x: position.x,
-        y: position.y,
-        z: position.z,
-    }
+    Position { x: position.x, y: position.y, z: position.z }
 }
 
 fn position_to_wit(position: Position) -> wit::Position {
-    wit::Position {
-        x: position.x,
-        y: position.y,
-        z: position.z,
-    }
+    wit::Position { x: position.x, y: position.y, z: position.z }
 }

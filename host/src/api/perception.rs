@@ -11,25 +11,15 @@ fn unexpected(value: &ActionValue) -> ActionError {
 }
 
 impl Host for ApiHost {
-    fn get_area_position(
-        &mut self,
-        area_name: String,
-    ) -> wasmtime::Result<Result<Position, ActionError>> {
-        Ok(self
-            .perform(Action::GetAreaPosition { area: area_name })?
-            .and_then(|value| match value {
-                ActionValue::Position(position) => Ok(position_to_wit(position)),
-                other => Err(unexpected(&other)),
-            }))
+    fn get_area_position(&mut self, area_name: String) -> wasmtime::Result<Result<Position, ActionError>> {
+        Ok(self.perform(Action::GetAreaPosition { area: area_name })?.and_then(|value| match value {
+            ActionValue::Position(position) => Ok(position_to_wit(position)),
+            other => Err(unexpected(&other)),
+        }))
     }
 
-    fn get_pick_position(
-        &mut self,
-        object_name: String,
-    ) -> wasmtime::Result<Result<Pose, ActionError>> {
-        let result = self.perform(Action::GetPickPosition {
-            object: object_name,
-        })?;
+    fn get_pick_position(&mut self, object_name: String) -> wasmtime::Result<Result<Pose, ActionError>> {
+        let result = self.perform(Action::GetPickPosition { object: object_name })?;
         Ok(result.and_then(as_pose))
     }
 
@@ -38,10 +28,7 @@ impl Host for ApiHost {
         assembly_order: i64,
         object_name: String,
     ) -> wasmtime::Result<Result<Pose, ActionError>> {
-        let result = self.perform(Action::GetPlacePosition {
-            order: assembly_order,
-            object: object_name,
-        })?;
+        let result = self.perform(Action::GetPlacePosition { order: assembly_order, object: object_name })?;
         Ok(result.and_then(as_pose))
     }
 }

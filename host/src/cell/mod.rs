@@ -26,21 +26,11 @@ struct Done {
 
 impl Done {
     fn value(value: ActionValue) -> Self {
-        Self {
-            value,
-            duration_s: 0.0,
-            work_j: 0.0,
-            effect: None,
-        }
+        Self { value, duration_s: 0.0, work_j: 0.0, effect: None }
     }
 
     fn took(duration_s: f64) -> Self {
-        Self {
-            value: ActionValue::Nothing,
-            duration_s,
-            work_j: 0.0,
-            effect: None,
-        }
+        Self { value: ActionValue::Nothing, duration_s, work_j: 0.0, effect: None }
     }
 }
 
@@ -65,12 +55,7 @@ pub struct Cell {
 impl Cell {
     /// A fresh cell laid out as the task says.
     pub fn new(task: &Task) -> Self {
-        let targets = task
-            .file
-            .targets
-            .iter()
-            .map(|t| (t.order, t.object.clone(), Pose::from_array(t.pose)))
-            .collect();
+        let targets = task.file.targets.iter().map(|t| (t.order, t.object.clone(), Pose::from_array(t.pose))).collect();
         Self {
             robot: Robot::new(task.robot.clone()),
             world: World::from_task(&task.file),
@@ -119,36 +104,19 @@ impl Cell {
         let tool_before = self.robot.tool_pose();
         let result = self.execute(&action);
         let (outcome, value, duration_s, work_j, effect) = match result {
-            Ok(done) => (
-                Ok(()),
-                Ok(done.value),
-                done.duration_s,
-                done.work_j,
-                done.effect,
-            ),
+            Ok(done) => (Ok(()), Ok(done.value), done.duration_s, done.work_j, done.effect),
             Err(error) => (Err(error.clone()), Err(error), 0.0, 0.0, None),
         };
         self.clock_s += duration_s;
         let energy_j = work_j + energy::idle_energy_j(&self.robot, duration_s);
         let tool_after = self.robot.tool_pose();
-        self.trace.push(TraceEntry {
-            action,
-            outcome,
-            effect,
-            tool_before,
-            tool_after,
-            start_s,
-            duration_s,
-            energy_j,
-        });
+        self.trace.push(TraceEntry { action, outcome, effect, tool_before, tool_after, start_s, duration_s, energy_j });
         value
     }
 
     fn execute(&mut self, action: &Action) -> Result<Done, ActionError> {
         match action {
-            Action::GetAreaPosition { area } => Ok(Done::value(ActionValue::Position(
-                self.world.area(area)?.center,
-            ))),
+            Action::GetAreaPosition { area } => Ok(Done::value(ActionValue::Position(self.world.area(area)?.center))),
             Action::GetPickPosition { object } => {
                 let index = self.world.piece_index(object)?;
                 Ok(Done::value(ActionValue::Pose(self.world.grasp_pose(index))))
@@ -179,10 +147,7 @@ impl Cell {
             Action::OpenGripper | Action::CheckGripper => {
                 self.require_effector(action, EffectorKind::Gripper)?;
                 if *action == Action::CheckGripper && !self.robot.gripper_closed {
-                    return Ok(Done {
-                        effect: Some(Effect::Opened),
-                        ..Done::took(0.0)
-                    });
+                    return Ok(Done { effect: Some(Effect::Opened), ..Done::took(0.0) });
                 }
                 self.robot.gripper_closed = false;
                 Ok(self.release())
@@ -205,12 +170,7 @@ impl Cell {
             Some((_, target_object, pose)) if *target_object == piece.name => {
                 let transform = pose.transform();
                 let point = transform.translation + transform.rotation * piece.grasp_offset();
-                Ok(Done::value(ActionValue::Pose(Pose {
-                    x: point.x,
-                    y: point.y,
-                    z: point.z,
-                    ..*pose
-                })))
+                Ok(Done::value(ActionValue::Pose(Pose { x: point.x, y: point.y, z: point.z, ..*pose })))
             }
             Some((_, target_object, _)) => Err(ActionError::invalid_argument(format!(
                 "assembly step {order} places {target_object}, not {}",
@@ -229,12 +189,8 @@ impl Cell {
         let payload = self.world.held().map_or(0.0, |piece| piece.mass_kg);
         let work_j = energy::motion_work_j(&self.robot, &plan.waypoints, payload);
         self.robot.joints = plan.end();
-        self.world
-            .carry(&self.robot.tool_transform(&self.robot.joints));
-        Ok(Done {
-            work_j,
-            ..Done::took(plan.duration_s)
-        })
+        self.world.carry(&self.robot.tool_transform(&self.robot.joints));
+        Ok(Done { work_j, ..Done::took(plan.duration_s) })
     }
 
     fn actuation_time(&self) -> f64 {
@@ -245,29 +201,17 @@ impl Cell {
     fn grasp(&mut self, action: &Action) -> Result<Done, ActionError> {
         let failed = |message: String| ActionError::new(ActionErrorKind::GraspFailed, message);
         if let Some(piece) = self.world.held() {
-            return Err(failed(format!(
-                "the effector already holds {}; release it first",
-                piece.name
-            )));
+            return Err(failed(format!("the effector already holds {}; release it first", piece.name)));
         }
         if *action == Action::CloseGripper && self.robot.gripper_closed {
             return Err(failed(
-                "the gripper is closed; open it (open_gripper or check_gripper) before grasping"
-                    .into(),
+                "the gripper is closed; open it (open_gripper or check_gripper) before grasping".into(),
             ));
         }
         let tool = self.robot.tool_pose();
         let spec = &self.robot.description.tool;
         let nearest = (0..self.world.pieces.len())
-            .map(|i| {
-                (
-                    i,
-                    self.world
-                        .grasp_pose(i)
-                        .position()
-                        .distance(&tool.position()),
-                )
-            })
+            .map(|i| (i, self.world.grasp_pose(i).position().distance(&tool.position())))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         let Some((index, distance)) = nearest else {
             return Err(failed("there is no piece in the scene".into()));
@@ -311,12 +255,8 @@ impl Cell {
             _ => self.robot.suction_on = true,
         }
         let object = piece.name.clone();
-        self.world
-            .attach(index, &self.robot.tool_transform(&self.robot.joints));
-        Ok(Done {
-            effect: Some(Effect::Grasped { object }),
-            ..Done::took(self.actuation_time())
-        })
+        self.world.attach(index, &self.robot.tool_transform(&self.robot.joints));
+        Ok(Done { effect: Some(Effect::Grasped { object }), ..Done::took(self.actuation_time()) })
     }
 
     /// Lets go of the held piece, if any; the world settles.
@@ -325,10 +265,7 @@ impl Cell {
             Some(object) => Effect::Released { object },
             None => Effect::Opened,
         };
-        Done {
-            effect: Some(effect),
-            ..Done::took(self.actuation_time())
-        }
+        Done { effect: Some(effect), ..Done::took(self.actuation_time()) }
     }
 
     fn require_effector(&self, action: &Action, needed: EffectorKind) -> Result<(), ActionError> {
@@ -353,11 +290,7 @@ impl Cell {
     fn require_robot(&self, action: &Action, needed: RobotType) -> Result<Done, ActionError> {
         let has = self.robot.robot_type();
         let message = if has == needed {
-            format!(
-                "{}() is not available for {} in this version of mortar",
-                action.name(),
-                has.describe()
-            )
+            format!("{}() is not available for {} in this version of mortar", action.name(), has.describe())
         } else {
             format!(
                 "{}() needs {}; this task's robot {} is {}",
@@ -379,16 +312,10 @@ fn check_pose(pose: &Pose) -> Result<(), ActionError> {
 /// degrees: a box looks the same turned by 180° about its vertical axis (90° if its
 /// footprint is square).
 fn grasp_misalignment_deg(tool: &Pose, piece: &Pose, size: [f64; 3]) -> f64 {
-    let symmetry = if (size[0] - size[1]).abs() < 1e-9 {
-        std::f64::consts::FRAC_PI_2
-    } else {
-        std::f64::consts::PI
-    };
+    let symmetry = if (size[0] - size[1]).abs() < 1e-9 { std::f64::consts::FRAC_PI_2 } else { std::f64::consts::PI };
     let yaw = wrap_angle(tool.yaw - piece.yaw);
     let yaw_off = (yaw - symmetry * (yaw / symmetry).round()).abs();
-    let tilt = wrap_angle(tool.pitch - piece.pitch)
-        .abs()
-        .max(wrap_angle(tool.roll - piece.roll).abs());
+    let tilt = wrap_angle(tool.pitch - piece.pitch).abs().max(wrap_angle(tool.roll - piece.roll).abs());
     yaw_off.max(tilt).to_degrees()
 }
 

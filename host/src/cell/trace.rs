@@ -35,11 +35,7 @@ pub struct TraceEntry {
 impl TraceEntry {
     /// Whether this is a motion of the tool that happened.
     pub fn is_motion(&self) -> bool {
-        self.outcome.is_ok()
-            && matches!(
-                self.action,
-                Action::MoveTo(_) | Action::MoveJoints(_) | Action::GoHome
-            )
+        self.outcome.is_ok() && matches!(self.action, Action::MoveTo(_) | Action::MoveJoints(_) | Action::GoHome)
     }
 }
 
@@ -71,11 +67,7 @@ impl TraceEntry {
             index,
             action: self.action.name(),
             arguments: self.action.arguments(),
-            outcome: if self.outcome.is_ok() {
-                "ok"
-            } else {
-                "refused"
-            },
+            outcome: if self.outcome.is_ok() { "ok" } else { "refused" },
             error: self.outcome.as_ref().err(),
             effect: self.effect.as_ref(),
             tool_after: rounded(&self.tool_after),

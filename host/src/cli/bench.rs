@@ -44,12 +44,7 @@ pub fn run(args: &BenchArgs) -> ExitCode {
 }
 
 fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> {
-    let object = task
-        .file
-        .objects
-        .first()
-        .map_or("brick_1", |o| o.name.as_str())
-        .to_owned();
+    let object = task.file.objects.first().map_or("brick_1", |o| o.name.as_str()).to_owned();
     let cache = std::env::temp_dir().join(format!("mortar-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&cache);
     let mut lines = Vec::new();
@@ -62,10 +57,7 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> 
         crate::sandbox::python_guest_size() as f64 / 1e6,
         started.elapsed().as_secs_f64() * 1000.0
     ));
-    lines.push(format!(
-        "  of which compiling: {:.0} ms",
-        first.outcome.timing.load_ms
-    ));
+    lines.push(format!("  of which compiling: {:.0} ms", first.outcome.timing.load_ms));
 
     let started = std::time::Instant::now();
     let from_disk = Sandbox::new(Some(cache.clone()))?;
@@ -76,29 +68,18 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> 
     ));
     let _ = std::fs::remove_dir_all(&cache);
 
-    let warm = repeat(iterations, || {
-        execute(&cold, task, "pass\n").map(|r| r.outcome.timing.instantiate_ms)
-    })?;
+    let warm = repeat(iterations, || execute(&cold, task, "pass\n").map(|r| r.outcome.timing.instantiate_ms))?;
     lines.push(format!("warm instantiate: {}", describe_ms(&warm)));
 
     let loop_only = format!("for i in range({ROUND_TRIP_CALLS}):\n    p = [0.0, 0.0, 0.0]\n");
-    let with_calls =
-        format!("for i in range({ROUND_TRIP_CALLS}):\n    p = get_pick_position({object:?})\n");
-    let base = repeat(iterations, || {
-        execute(&cold, task, &loop_only).map(|r| r.outcome.timing.run_ms)
-    })?;
-    let calls = repeat(iterations, || {
-        execute(&cold, task, &with_calls).map(|r| r.outcome.timing.run_ms)
-    })?;
+    let with_calls = format!("for i in range({ROUND_TRIP_CALLS}):\n    p = get_pick_position({object:?})\n");
+    let base = repeat(iterations, || execute(&cold, task, &loop_only).map(|r| r.outcome.timing.run_ms))?;
+    let calls = repeat(iterations, || execute(&cold, task, &with_calls).map(|r| r.outcome.timing.run_ms))?;
     let per_call_us = (median(&calls) - median(&base)) * 1000.0 / ROUND_TRIP_CALLS as f64;
-    lines.push(format!(
-        "host call round trip (Python → host → Python): {per_call_us:.2} µs"
-    ));
+    lines.push(format!("host call round trip (Python → host → Python): {per_call_us:.2} µs"));
 
     let program = hundred_actions(task);
-    let runs = repeat(iterations, || {
-        execute(&cold, task, &program).map(|r| r.total_ms)
-    })?;
+    let runs = repeat(iterations, || execute(&cold, task, &program).map(|r| r.total_ms))?;
     let check = execute(&cold, task, &program)?;
     lines.push(format!(
         "100-action program end to end ({} actions, {:.0} s simulated): {}",
@@ -111,11 +92,7 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> 
 
 /// A program of exactly 100 robot calls: moves up and down over the first piece.
 fn hundred_actions(task: &Task) -> String {
-    let object = task
-        .file
-        .objects
-        .first()
-        .map_or("brick_1", |o| o.name.as_str());
+    let object = task.file.objects.first().map_or("brick_1", |o| o.name.as_str());
     format!(
         "p = get_pick_position({object:?})\n\
          for i in range(33):\n    move_to([p[0], p[1], p[2] + 0.3, p[3], p[4], p[5]])\n    move_to([p[0], p[1], p[2] + 0.1, p[3], p[4], p[5]])\n    check_gripper()\n"
@@ -123,17 +100,11 @@ fn hundred_actions(task: &Task) -> String {
 }
 
 fn execute(sandbox: &Sandbox, task: &Task, source: &str) -> Result<Run, SandboxError> {
-    let program = Program {
-        path: PathBuf::from("bench.py"),
-        source: source.to_owned(),
-    };
+    let program = Program { path: PathBuf::from("bench.py"), source: source.to_owned() };
     run::run(sandbox, task.clone(), program, Limits::default())
 }
 
-fn repeat(
-    n: usize,
-    mut sample: impl FnMut() -> Result<f64, SandboxError>,
-) -> Result<Vec<f64>, SandboxError> {
+fn repeat(n: usize, mut sample: impl FnMut() -> Result<f64, SandboxError>) -> Result<Vec<f64>, SandboxError> {
     (0..n).map(|_| sample()).collect()
 }
 
@@ -146,24 +117,9 @@ fn median(samples: &[f64]) -> f64 {
 fn describe_ms(samples: &[f64]) -> String {
     let mut sorted = samples.to_vec();
     sorted.sort_by(f64::total_cmp);
-    let at = |q: f64| {
-        sorted
-            .get(((sorted.len() - 1) as f64 * q) as usize)
-            .copied()
-            .unwrap_or(0.0)
-    };
+    let at = |q: f64| sorted.get(((sorted.len() - 1) as f64 * q) as usize).copied().unwrap_or(0.0);
     let show = |ms: f64| {
-        if ms < 1.0 {
-            format!("{:.1} µs", ms * 1000.0)
-        } else {
-            format!("{ms:.2} ms")
-        }
+        if ms < 1.0 { format!("{:.1} µs", ms * 1000.0) } else { format!("{ms:.2} ms") }
     };
-    format!(
-        "median {} (min {}, p90 {}, n = {})",
-        show(at(0.5)),
-        show(at(0.0)),
-        show(at(0.9)),
-        sorted.len()
-    )
+    format!("median {} (min {}, p90 {}, n = {})", show(at(0.5)), show(at(0.0)), show(at(0.9)), sorted.len())
 }

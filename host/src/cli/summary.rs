@@ -8,11 +8,7 @@ use crate::metrics::{Report, Termination};
 /// Renders the summary; `report_file` is where the JSON went, if anywhere.
 pub fn render(report: &Report<'_>, report_file: Option<&Path>) -> String {
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "task {} · program {} · robot {}",
-        report.task, report.program, report.robot
-    );
+    let _ = writeln!(out, "task {} · program {} · robot {}", report.task, report.program, report.robot);
     let ending = match &report.termination {
         Termination::Completed => "ran to the end".to_owned(),
         Termination::Failed(failure) => match failure.line {
@@ -21,25 +17,12 @@ pub fn render(report: &Report<'_>, report_file: Option<&Path>) -> String {
         },
         Termination::Trapped(trap) => format!("stopped: {}", trap.message),
     };
-    let _ = writeln!(
-        out,
-        "executable: {} ({ending})",
-        if report.executable { "yes" } else { "no" }
-    );
+    let _ = writeln!(out, "executable: {} ({ending})", if report.executable { "yes" } else { "no" });
     let met = report.conditions.iter().filter(|c| c.met).count();
-    let _ = writeln!(
-        out,
-        "conditions: {met}/{} met, recall {:.2}",
-        report.conditions.len(),
-        report.condition_recall
-    );
+    let _ = writeln!(out, "conditions: {met}/{} met, recall {:.2}", report.conditions.len(), report.condition_recall);
     for condition in &report.conditions {
         let mark = if condition.met { "ok  " } else { "FAIL" };
-        let _ = writeln!(
-            out,
-            "  {mark} {} {} — {}",
-            condition.id, condition.description, condition.detail
-        );
+        let _ = writeln!(out, "  {mark} {} {} — {}", condition.id, condition.description, condition.detail);
     }
     if report.errors.is_empty() {
         let _ = writeln!(out, "errors: none");
@@ -48,10 +31,7 @@ pub fn render(report: &Report<'_>, report_file: Option<&Path>) -> String {
         for error in &report.errors {
             let line = error.line.map_or(String::new(), |l| format!(" (line {l})"));
             let category = serde_json::to_value(error.category).ok();
-            let category = category
-                .as_ref()
-                .and_then(|v| v.as_str())
-                .unwrap_or("error");
+            let category = category.as_ref().and_then(|v| v.as_str()).unwrap_or("error");
             let _ = writeln!(out, "  [{category}]{line} {}", error.message);
         }
     }
@@ -68,11 +48,7 @@ pub fn render(report: &Report<'_>, report_file: Option<&Path>) -> String {
             let _ = writeln!(out, "  | {line}");
         }
         if report.output_dropped_bytes > 0 {
-            let _ = writeln!(
-                out,
-                "  | … {} more bytes not kept",
-                report.output_dropped_bytes
-            );
+            let _ = writeln!(out, "  | … {} more bytes not kept", report.output_dropped_bytes);
         }
     }
     if let Some(path) = report_file {

@@ -107,9 +107,7 @@ pub struct RunFacts<'a> {
 
 /// Evaluates the conditions and classifies the errors.
 pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
-    let RunFacts {
-        task, cell, ended, ..
-    } = facts;
+    let RunFacts { task, cell, ended, .. } = facts;
     let conditions: Vec<ConditionReport> = task
         .file
         .conditions
@@ -127,11 +125,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
         })
         .collect();
     let met = conditions.iter().filter(|c| c.met).count();
-    let condition_recall = if conditions.is_empty() {
-        1.0
-    } else {
-        met as f64 / conditions.len() as f64
-    };
+    let condition_recall = if conditions.is_empty() { 1.0 } else { met as f64 / conditions.len() as f64 };
     let executable = matches!(ended, Ended::Completed);
     let errors = classify_errors(cell, ended, &conditions);
     let termination = match ended {
@@ -149,12 +143,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
         conditions,
         errors,
         termination,
-        trace: cell
-            .trace()
-            .iter()
-            .enumerate()
-            .map(|(i, e)| e.record(i))
-            .collect(),
+        trace: cell.trace().iter().enumerate().map(|(i, e)| e.record(i)).collect(),
         working_time_s: cell.clock_s(),
         energy_j: performance::energy_j(cell),
         construction_efficiency: performance::construction_efficiency(task, cell),
@@ -170,11 +159,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
 
 /// The category of a refused action.
 fn refusal_category(error: &ActionError) -> ErrorCategory {
-    if error.kind.is_wrong_action() {
-        ErrorCategory::WrongAction
-    } else {
-        ErrorCategory::WrongParameter
-    }
+    if error.kind.is_wrong_action() { ErrorCategory::WrongAction } else { ErrorCategory::WrongParameter }
 }
 
 /// The errors of a run: every refused action, the way the program ended, and (when
@@ -193,29 +178,19 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
         .collect();
     match ended {
         Ended::Completed => {
-            errors.extend(
-                conditions
-                    .iter()
-                    .filter(|c| !c.met && !c.mirrors_refusals)
-                    .map(|c| ErrorReport {
-                        category: match c.category {
-                            ConditionCategory::Action => ErrorCategory::WrongAction,
-                            ConditionCategory::Parameter => ErrorCategory::WrongParameter,
-                        },
-                        message: format!(
-                            "condition {} not met: {} ({})",
-                            c.id, c.description, c.detail
-                        ),
-                        line: None,
-                    }),
-            );
+            errors.extend(conditions.iter().filter(|c| !c.met && !c.mirrors_refusals).map(|c| ErrorReport {
+                category: match c.category {
+                    ConditionCategory::Action => ErrorCategory::WrongAction,
+                    ConditionCategory::Parameter => ErrorCategory::WrongParameter,
+                },
+                message: format!("condition {} not met: {} ({})", c.id, c.description, c.detail),
+                line: None,
+            }));
         }
         Ended::ScriptFailed(failure) => attach_failure(&mut errors, cell, failure),
-        Ended::Trapped(trap) => errors.push(ErrorReport {
-            category: ErrorCategory::Runtime,
-            message: trap.message.clone(),
-            line: None,
-        }),
+        Ended::Trapped(trap) => {
+            errors.push(ErrorReport { category: ErrorCategory::Runtime, message: trap.message.clone(), line: None })
+        }
     }
     errors
 }
@@ -226,17 +201,10 @@ fn attach_failure(errors: &mut Vec<ErrorReport>, cell: &Cell, failure: &ScriptFa
     let category = match failure.kind {
         FailureKind::Syntax => ErrorCategory::Syntax,
         FailureKind::Runtime => ErrorCategory::Runtime,
-        FailureKind::Action => failure
-            .action_error
-            .as_ref()
-            .map_or(ErrorCategory::Runtime, refusal_category),
+        FailureKind::Action => failure.action_error.as_ref().map_or(ErrorCategory::Runtime, refusal_category),
     };
     if let Some(escaped) = &failure.action_error {
-        let last_refusal = cell
-            .trace()
-            .iter()
-            .rev()
-            .find_map(|e| e.outcome.as_ref().err());
+        let last_refusal = cell.trace().iter().rev().find_map(|e| e.outcome.as_ref().err());
         if last_refusal == Some(escaped)
             && let Some(last) = errors.last_mut()
         {
@@ -244,9 +212,5 @@ fn attach_failure(errors: &mut Vec<ErrorReport>, cell: &Cell, failure: &ScriptFa
             return;
         }
     }
-    errors.push(ErrorReport {
-        category,
-        message: failure.message.clone(),
-        line: failure.line,
-    });
+    errors.push(ErrorReport { category, message: failure.message.clone(), line: failure.line });
 }

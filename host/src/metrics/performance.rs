@@ -36,19 +36,9 @@ pub fn construction_efficiency(task: &Task, cell: &Cell) -> f64 {
         .file
         .targets
         .iter()
-        .filter_map(|target| {
-            cell.world
-                .pieces
-                .iter()
-                .find(|p| p.name == target.object)
-                .map(|p| (p, target))
-        })
+        .filter_map(|target| cell.world.pieces.iter().find(|p| p.name == target.object).map(|p| (p, target)))
         .filter(|(piece, target)| {
-            piece
-                .pose
-                .position()
-                .distance(&Pose::from_array(target.pose).position())
-                <= BUILT_TOLERANCE_M
+            piece.pose.position().distance(&Pose::from_array(target.pose).position()) <= BUILT_TOLERANCE_M
         })
         .map(|(piece, _)| piece.volume_m3())
         .sum();
@@ -68,13 +58,7 @@ pub fn position_error_mm(task: &Task, cell: &Cell) -> Option<PositionError> {
     let errors: Vec<[f64; 4]> = placed_pieces(task, cell)
         .map(|(piece, target)| {
             let (dx, dy, dz) = (piece.x - target.x, piece.y - target.y, piece.z - target.z);
-            [
-                dx.abs(),
-                dy.abs(),
-                dz.abs(),
-                (dx * dx + dy * dy + dz * dz).sqrt(),
-            ]
-            .map(|v| v * 1000.0)
+            [dx.abs(), dy.abs(), dz.abs(), (dx * dx + dy * dy + dz * dz).sqrt()].map(|v| v * 1000.0)
         })
         .collect();
     if errors.is_empty() {

@@ -32,12 +32,7 @@ pub struct Body {
 impl Body {
     fn new(name: impl Into<String>, pose: Transform, shape: Box<dyn Shape>) -> Self {
         let aabb = shape.compute_aabb(&pose);
-        Self {
-            name: name.into(),
-            pose,
-            shape,
-            aabb,
-        }
+        Self { name: name.into(), pose, shape, aabb }
     }
 
     fn cuboid(name: impl Into<String>, pose: Transform, half_extents: Vec3) -> Self {
@@ -45,32 +40,20 @@ impl Body {
     }
 
     fn capsule(name: impl Into<String>, a: Vec3, b: Vec3, radius: f64) -> Self {
-        Self::new(
-            name,
-            Transform::IDENTITY,
-            Box::new(Capsule::new(a, b, radius)),
-        )
+        Self::new(name, Transform::IDENTITY, Box::new(Capsule::new(a, b, radius)))
     }
 
     fn touches(&self, other: &Body) -> bool {
         self.aabb.intersects(&other.aabb)
-            && intersection_test(
-                &self.pose,
-                self.shape.as_ref(),
-                &other.pose,
-                other.shape.as_ref(),
-            )
-            .is_ok_and(|result| result.intersecting)
+            && intersection_test(&self.pose, self.shape.as_ref(), &other.pose, other.shape.as_ref())
+                .is_ok_and(|result| result.intersecting)
     }
 }
 
 /// The fixed scene and every piece but the held one.
 pub fn scene(world: &World) -> Vec<Body> {
     let held = world.held_index();
-    let fixtures = world
-        .fixtures
-        .iter()
-        .map(|f| Body::cuboid(f.name.clone(), f.pose, f.half_extents));
+    let fixtures = world.fixtures.iter().map(|f| Body::cuboid(f.name.clone(), f.pose, f.half_extents));
     let pieces = world
         .pieces
         .iter()
@@ -94,40 +77,16 @@ pub fn robot_bodies(robot: &Robot, q: &Joints, world: &World) -> Vec<Body> {
             Vec3::new(base.x, base.y, shoulder.z),
             shrink(links.base_radius_m),
         ),
-        Body::capsule(
-            "upper arm",
-            shoulder,
-            elbow,
-            shrink(links.upper_arm_radius_m),
-        ),
-        Body::capsule(
-            "forearm",
-            elbow,
-            frames.forearm_start,
-            shrink(links.forearm_radius_m),
-        ),
-        Body::capsule(
-            "forearm",
-            frames.forearm_start,
-            frames.wrist_centre,
-            shrink(links.forearm_radius_m),
-        ),
-        Body::capsule(
-            "wrist",
-            frames.wrist_centre,
-            frames.flange.translation,
-            shrink(links.wrist_radius_m),
-        ),
+        Body::capsule("upper arm", shoulder, elbow, shrink(links.upper_arm_radius_m)),
+        Body::capsule("forearm", elbow, frames.forearm_start, shrink(links.forearm_radius_m)),
+        Body::capsule("forearm", frames.forearm_start, frames.wrist_centre, shrink(links.forearm_radius_m)),
+        Body::capsule("wrist", frames.wrist_centre, frames.flange.translation, shrink(links.wrist_radius_m)),
     ];
     let tool = robot.tool_transform(q);
     bodies.extend(tool_bodies(robot, &tool, world));
     if let Some((index, pose)) = world.held_pose_at(&tool) {
         let half = world.pieces[index].half_extents() - Vec3::splat(SKIN_M);
-        bodies.push(Body::cuboid(
-            format!("held {}", world.pieces[index].name),
-            pose,
-            half,
-        ));
+        bodies.push(Body::cuboid(format!("held {}", world.pieces[index].name), pose, half));
     }
     bodies
 }
@@ -144,38 +103,17 @@ fn tool_bodies(robot: &Robot, tool: &Transform, world: &World) -> Vec<Body> {
                 None if robot.gripper_closed => 0.01,
                 None => spec.opening_width_m / 2.0,
             };
-            let finger_half = Vec3::new(
-                0.04,
-                spec.finger_thickness_m / 2.0,
-                spec.finger_length_m / 2.0,
-            );
+            let finger_half = Vec3::new(0.04, spec.finger_thickness_m / 2.0, spec.finger_length_m / 2.0);
             let finger_z = JAW_TIP_BEYOND_TCP_M - spec.finger_length_m / 2.0;
             let finger_y = half_gap + spec.finger_thickness_m / 2.0;
             let palm_z = JAW_TIP_BEYOND_TCP_M - spec.finger_length_m - PALM_THICKNESS_M / 2.0;
-            let palm_half = Vec3::new(
-                0.06,
-                half_gap + spec.finger_thickness_m,
-                PALM_THICKNESS_M / 2.0,
-            );
+            let palm_half = Vec3::new(0.06, half_gap + spec.finger_thickness_m, PALM_THICKNESS_M / 2.0);
             let column_top = palm_z - PALM_THICKNESS_M / 2.0;
-            let column_half =
-                Vec3::new(0.06, 0.06, ((spec.length_m + column_top) / 2.0).max(0.001));
+            let column_half = Vec3::new(0.06, 0.06, ((spec.length_m + column_top) / 2.0).max(0.001));
             vec![
-                Body::cuboid(
-                    "gripper jaw",
-                    at(Vec3::new(0.0, finger_y, finger_z)),
-                    shrunk(finger_half),
-                ),
-                Body::cuboid(
-                    "gripper jaw",
-                    at(Vec3::new(0.0, -finger_y, finger_z)),
-                    shrunk(finger_half),
-                ),
-                Body::cuboid(
-                    "gripper",
-                    at(Vec3::new(0.0, 0.0, palm_z)),
-                    shrunk(palm_half),
-                ),
+                Body::cuboid("gripper jaw", at(Vec3::new(0.0, finger_y, finger_z)), shrunk(finger_half)),
+                Body::cuboid("gripper jaw", at(Vec3::new(0.0, -finger_y, finger_z)), shrunk(finger_half)),
+                Body::cuboid("gripper", at(Vec3::new(0.0, 0.0, palm_z)), shrunk(palm_half)),
                 Body::cuboid(
                     "gripper",
                     at(Vec3::new(0.0, 0.0, (column_top - spec.length_m) / 2.0)),
@@ -185,11 +123,7 @@ fn tool_bodies(robot: &Robot, tool: &Transform, world: &World) -> Vec<Body> {
         }
         EffectorKind::Suction => {
             let cup_half = Vec3::new(0.05, 0.05, spec.length_m / 2.0);
-            vec![Body::cuboid(
-                "suction cup",
-                at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0)),
-                shrunk(cup_half),
-            )]
+            vec![Body::cuboid("suction cup", at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0)), shrunk(cup_half))]
         }
     }
 }

@@ -140,39 +140,28 @@ impl RobotDescription {
     /// Loads and validates a robot file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let description: RobotDescription = load::toml_file(path)?;
-        description
-            .validate()
-            .map_err(|(field, problem)| LoadError::Invalid {
-                path: path.to_path_buf(),
-                field,
-                problem,
-            })?;
+        description.validate().map_err(|(field, problem)| LoadError::Invalid {
+            path: path.to_path_buf(),
+            field,
+            problem,
+        })?;
         Ok(description)
     }
 
     fn validate(&self) -> Result<(), (String, String)> {
         if self.joints.len() != 6 {
-            return Err((
-                "joints".into(),
-                format!("must list 6 joints, lists {}", self.joints.len()),
-            ));
+            return Err(("joints".into(), format!("must list 6 joints, lists {}", self.joints.len())));
         }
         for (i, joint) in self.joints.iter().enumerate() {
             let field = |name: &str| format!("joints[{i}].{name}");
-            if !(joint.min_deg.is_finite()
-                && joint.max_deg.is_finite()
-                && joint.min_deg < joint.max_deg)
-            {
+            if !(joint.min_deg.is_finite() && joint.max_deg.is_finite() && joint.min_deg < joint.max_deg) {
                 return Err((field("min_deg"), "must be finite and below max_deg".into()));
             }
             positive(&field("max_speed_deg_s"), joint.max_speed_deg_s)?;
             positive(&field("max_accel_deg_s2"), joint.max_accel_deg_s2)?;
             let home = self.robot.home_joints_deg[i];
             if !(joint.min_deg..=joint.max_deg).contains(&home) {
-                return Err((
-                    format!("robot.home_joints_deg[{i}]"),
-                    format!("{home}° is outside the joint's limits"),
-                ));
+                return Err((format!("robot.home_joints_deg[{i}]"), format!("{home}° is outside the joint's limits")));
             }
         }
         for (field, value) in [
@@ -181,26 +170,17 @@ impl RobotDescription {
             ("motion.speed_scaling", self.motion.speed_scaling),
             ("motion.linear_speed_m_s", self.motion.linear_speed_m_s),
             ("motion.linear_accel_m_s2", self.motion.linear_accel_m_s2),
-            (
-                "motion.angular_speed_rad_s",
-                self.motion.angular_speed_rad_s,
-            ),
+            ("motion.angular_speed_rad_s", self.motion.angular_speed_rad_s),
             ("motion.check_step_m", self.motion.check_step_m),
             ("tool.length_m", self.tool.length_m),
             ("tool.grasp_tolerance_m", self.tool.grasp_tolerance_m),
-            (
-                "tool.grasp_angle_tolerance_deg",
-                self.tool.grasp_angle_tolerance_deg,
-            ),
+            ("tool.grasp_angle_tolerance_deg", self.tool.grasp_angle_tolerance_deg),
             ("energy.drive_efficiency", self.energy.drive_efficiency),
         ] {
             positive(field, value)?;
         }
         if self.motion.speed_scaling > 1.0 || self.energy.drive_efficiency > 1.0 {
-            return Err((
-                "motion.speed_scaling / energy.drive_efficiency".into(),
-                "must be at most 1".into(),
-            ));
+            return Err(("motion.speed_scaling / energy.drive_efficiency".into(), "must be at most 1".into()));
         }
         let non_negative = [
             ("tool.actuation_time_s", self.tool.actuation_time_s),
@@ -226,9 +206,6 @@ fn positive(field: &str, value: f64) -> Result<(), (String, String)> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err((
-            field.to_owned(),
-            format!("must be a positive number, got {value}"),
-        ))
+        Err((field.to_owned(), format!("must be a positive number, got {value}")))
     }
 }

@@ -26,9 +26,7 @@ pub fn motion_work_j(robot: &Robot, waypoints: &[Joints], payload_kg: f64) -> f6
         .map(|step| {
             let middle: Joints = std::array::from_fn(|j| (step[0][j] + step[1][j]) / 2.0);
             let torques = gravity_torques(robot, &middle, payload_kg);
-            (0..6)
-                .map(|j| (torques[j] * (step[1][j] - step[0][j])).abs())
-                .sum::<f64>()
+            (0..6).map(|j| (torques[j] * (step[1][j] - step[0][j])).abs()).sum::<f64>()
         })
         .sum();
     work / efficiency
@@ -59,11 +57,7 @@ pub fn gravity_torques(robot: &Robot, q: &Joints, payload_kg: f64) -> [f64; 6] {
         masses
             .iter()
             .filter(|(_, _, moved_by)| j < *moved_by)
-            .map(|(mass, position, _)| {
-                (*position - origin)
-                    .cross(Vec3::new(0.0, 0.0, -mass * GRAVITY_M_S2))
-                    .dot(axis)
-            })
+            .map(|(mass, position, _)| (*position - origin).cross(Vec3::new(0.0, 0.0, -mass * GRAVITY_M_S2)).dot(axis))
             .sum()
     })
 }

@@ -63,30 +63,19 @@ impl OpwParameters {
         let t = self.model_angles(q);
         let base_turn = Quat::from_rotation_z(t[0]);
         let shoulder = base_turn * Vec3::new(self.a1, self.b, self.c1);
-        let elbow =
-            shoulder + base_turn * Vec3::new(self.c2 * t[1].sin(), 0.0, self.c2 * t[1].cos());
+        let elbow = shoulder + base_turn * Vec3::new(self.c2 * t[1].sin(), 0.0, self.c2 * t[1].cos());
         // The forearm frame: Rz(θ1)·Ry(θ2+θ3); its Z axis runs along the forearm.
         let forearm = base_turn * Quat::from_rotation_y(t[1] + t[2]);
         let forearm_start = elbow + forearm * Vec3::new(self.a2, 0.0, 0.0);
         let wrist_centre = forearm_start + forearm * Vec3::new(0.0, 0.0, self.c3);
-        let wrist = forearm
-            * Quat::from_rotation_z(t[3])
-            * Quat::from_rotation_y(t[4])
-            * Quat::from_rotation_z(t[5]);
+        let wrist = forearm * Quat::from_rotation_z(t[3]) * Quat::from_rotation_y(t[4]) * Quat::from_rotation_z(t[5]);
         let flange_origin = wrist_centre + wrist * Vec3::new(0.0, 0.0, self.c4);
         let y1 = base_turn * Vec3::Y;
         let axis5 = forearm * Quat::from_rotation_z(t[3]) * Vec3::Y;
         let axes = [Vec3::Z, y1, y1, forearm * Vec3::Z, axis5, wrist * Vec3::Z];
         let signed = std::array::from_fn(|i| axes[i] * self.signs[i]);
         ArmFrames {
-            joint_origins: [
-                Vec3::ZERO,
-                shoulder,
-                elbow,
-                wrist_centre,
-                wrist_centre,
-                wrist_centre,
-            ],
+            joint_origins: [Vec3::ZERO, shoulder, elbow, wrist_centre, wrist_centre, wrist_centre],
             joint_axes: signed,
             forearm_start,
             wrist_centre,
@@ -115,17 +104,13 @@ impl OpwParameters {
         let psi3 = a2.atan2(c3);
         let heading = c.y.atan2(c.x);
         let shoulder_turn = b.atan2(nx1 + a1);
-        let theta1 = [
-            heading - shoulder_turn,
-            heading + shoulder_turn - std::f64::consts::PI,
-        ];
+        let theta1 = [heading - shoulder_turn, heading + shoulder_turn - std::f64::consts::PI];
 
         let mut arms: Vec<[f64; 3]> = Vec::new();
         // Front solutions (θ1 = theta1[0]) use s1, back solutions use s2.
-        for (t1, s, s_sq, lean) in [
-            (theta1[0], s1, s1_sq, nx1.atan2(height)),
-            (theta1[1], s2, s2_sq, -(nx1 + 2.0 * a1).atan2(height)),
-        ] {
+        for (t1, s, s_sq, lean) in
+            [(theta1[0], s1, s1_sq, nx1.atan2(height)), (theta1[1], s2, s2_sq, -(nx1 + 2.0 * a1).atan2(height))]
+        {
             let cos2 = (s_sq + c2 * c2 - k_sq) / (2.0 * s * c2);
             let cos3 = (s_sq - c2 * c2 - k_sq) / (2.0 * c2 * k);
             if !(cos2.abs() <= 1.0 && cos3.abs() <= 1.0) || s == 0.0 {
@@ -157,10 +142,7 @@ impl OpwParameters {
                 let t5 = s5.atan2(m22);
                 let t4 = m12.atan2(m02);
                 let t6 = m21.atan2(-m20);
-                vec![
-                    [t4, t5, t6],
-                    [t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI],
-                ]
+                vec![[t4, t5, t6], [t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI]]
             };
             for [t4, t5, t6] in wrists {
                 solutions.push(self.joint_values(&[t1, t2, t3, t4, t5, t6]));
@@ -193,11 +175,7 @@ mod tests {
     fn the_zero_pose_puts_the_wrist_where_the_data_sheet_does() {
         let frames = irb6700().frames(&[0.0; 6]);
         // Wrist centre at a1 + c3 forward, c1 + c2 − a2 up; flange c4 further forward.
-        assert!(
-            (frames.wrist_centre - Vec3::new(1.5025, 0.0, 2.115)).length() < 1e-12,
-            "{:?}",
-            frames.wrist_centre
-        );
+        assert!((frames.wrist_centre - Vec3::new(1.5025, 0.0, 2.115)).length() < 1e-12, "{:?}", frames.wrist_centre);
         assert!((frames.flange.translation - Vec3::new(1.7025, 0.0, 2.115)).length() < 1e-12);
         assert!((frames.flange.rotation * Vec3::Z - Vec3::X).length() < 1e-12);
     }
@@ -214,11 +192,11 @@ mod tests {
             assert!((back.translation - flange.translation).length() < 1e-9);
             assert!(back.rotation.angle_between(flange.rotation) < 1e-9);
         }
-        assert!(solutions.iter().any(|s| {
-            s.iter()
-                .zip(&q)
-                .all(|(a, b)| crate::geometry::wrap_angle(a - b).abs() < 1e-9)
-        }));
+        assert!(
+            solutions
+                .iter()
+                .any(|s| { s.iter().zip(&q).all(|(a, b)| crate::geometry::wrap_angle(a - b).abs() < 1e-9) })
+        );
     }
 
     #[test]

@@ -63,12 +63,7 @@ impl Robot {
     /// a program must check or open it before the first grasp.
     pub fn new(description: RobotDescription) -> Self {
         let joints = home_joints(&description);
-        Self {
-            description,
-            joints,
-            gripper_closed: true,
-            suction_on: false,
-        }
+        Self { description, joints, gripper_closed: true, suction_on: false }
     }
 
     pub fn robot_type(&self) -> RobotType {
@@ -108,18 +103,14 @@ impl Robot {
     /// The tool centre point's transform (Z pointing out of the tool) for joints `q`.
     pub fn tool_transform(&self, q: &Joints) -> Transform {
         let flange = self.frames(q).flange;
-        let tip = flange.translation
-            + flange.rotation * Vec3::new(0.0, 0.0, self.description.tool.length_m);
+        let tip = flange.translation + flange.rotation * Vec3::new(0.0, 0.0, self.description.tool.length_m);
         Transform::from_parts(tip, flange.rotation)
     }
 
     /// The grasp pose [X, Y, Z, Yaw, Pitch, Roll] the tool is at for joints `q`.
     pub fn tool_pose_at(&self, q: &Joints) -> Pose {
         let tool = self.tool_transform(q);
-        Pose::from_transform(&Transform::from_parts(
-            tool.translation,
-            tool.rotation * tool_flip().inverse(),
-        ))
+        Pose::from_transform(&Transform::from_parts(tool.translation, tool.rotation * tool_flip().inverse()))
     }
 
     pub fn tool_pose(&self) -> Pose {
@@ -152,11 +143,7 @@ impl Robot {
         let mut nearest_violation: Option<(f64, String)> = None;
         for solution in solutions {
             let candidate = self.unwrap_near(&solution, near);
-            let distance: f64 = candidate
-                .iter()
-                .zip(near)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum();
+            let distance: f64 = candidate.iter().zip(near).map(|(a, b)| (a - b).powi(2)).sum();
             match self.limit_violation(&candidate) {
                 None => {
                     if best.as_ref().is_none_or(|(d, _)| distance < *d) {
@@ -164,10 +151,7 @@ impl Robot {
                     }
                 }
                 Some(violation) => {
-                    if nearest_violation
-                        .as_ref()
-                        .is_none_or(|(d, _)| distance < *d)
-                    {
+                    if nearest_violation.as_ref().is_none_or(|(d, _)| distance < *d) {
                         nearest_violation = Some((distance, violation));
                     }
                 }
@@ -196,19 +180,15 @@ impl Robot {
 
     /// The first joint outside its limits, in words.
     pub fn limit_violation(&self, q: &Joints) -> Option<String> {
-        self.description
-            .joints
-            .iter()
-            .zip(q)
-            .find_map(|(limits, value)| {
-                let degrees = value.to_degrees();
-                (degrees < limits.min_deg - 1e-9 || degrees > limits.max_deg + 1e-9).then(|| {
-                    format!(
-                        "{} would be at {degrees:.1}°, its range is {}° to {}°",
-                        limits.name, limits.min_deg, limits.max_deg
-                    )
-                })
+        self.description.joints.iter().zip(q).find_map(|(limits, value)| {
+            let degrees = value.to_degrees();
+            (degrees < limits.min_deg - 1e-9 || degrees > limits.max_deg + 1e-9).then(|| {
+                format!(
+                    "{} would be at {degrees:.1}°, its range is {}° to {}°",
+                    limits.name, limits.min_deg, limits.max_deg
+                )
             })
+        })
     }
 
     /// Plans a straight-line motion of the tool to `target`, checking reach, limits and
@@ -219,10 +199,7 @@ impl Robot {
         let length = (end.translation - start.translation).length();
         let angle = start.rotation.angle_between(end.rotation);
         let step = self.description.motion.check_step_m;
-        let steps = ((length / step)
-            .ceil()
-            .max((angle / JOINT_CHECK_STEP_RAD).ceil())
-            .max(1.0)) as usize;
+        let steps = ((length / step).ceil().max((angle / JOINT_CHECK_STEP_RAD).ceil()).max(1.0)) as usize;
         let mut waypoints = Vec::with_capacity(steps + 1);
         waypoints.push(self.joints);
         let mut previous = self.joints;
@@ -233,16 +210,10 @@ impl Robot {
                 start.rotation.slerp(end.rotation, s),
             );
             let q = self.solve(&point, &previous).map_err(|error| ActionError {
-                message: format!(
-                    "the straight line stops at {:.0}% of the way: {}",
-                    s * 100.0,
-                    error.message
-                ),
+                message: format!("the straight line stops at {:.0}% of the way: {}", s * 100.0, error.message),
                 ..error
             })?;
-            if let Some((joint, jump)) =
-                largest_step(&previous, &q).filter(|(_, jump)| *jump > MAX_JOINT_STEP_RAD)
-            {
+            if let Some((joint, jump)) = largest_step(&previous, &q).filter(|(_, jump)| *jump > MAX_JOINT_STEP_RAD) {
                 return Err(ActionError::new(
                     ActionErrorKind::Unreachable,
                     format!(
@@ -257,19 +228,10 @@ impl Robot {
             previous = q;
         }
         let motion = &self.description.motion;
-        let cartesian =
-            trapezoid_duration(length, motion.linear_speed_m_s, motion.linear_accel_m_s2).max(
-                trapezoid_duration(
-                    angle,
-                    motion.angular_speed_rad_s,
-                    2.0 * motion.angular_speed_rad_s,
-                ),
-            );
+        let cartesian = trapezoid_duration(length, motion.linear_speed_m_s, motion.linear_accel_m_s2)
+            .max(trapezoid_duration(angle, motion.angular_speed_rad_s, 2.0 * motion.angular_speed_rad_s));
         let duration_s = cartesian.max(self.joint_path_duration(&waypoints));
-        Ok(Plan {
-            waypoints,
-            duration_s,
-        })
+        Ok(Plan { waypoints, duration_s })
     }
 
     /// Plans a joint-interpolated motion to joints `target`.
@@ -286,10 +248,7 @@ impl Robot {
             })
             .collect::<Vec<Joints>>();
         let duration_s = self.joint_path_duration(&waypoints);
-        Ok(Plan {
-            waypoints,
-            duration_s,
-        })
+        Ok(Plan { waypoints, duration_s })
     }
 
     /// Plans a joint-interpolated motion that ends with the tool at `target`.
@@ -304,10 +263,7 @@ impl Robot {
         let scaling = self.description.motion.speed_scaling;
         (0..6)
             .map(|j| {
-                let travel: f64 = waypoints
-                    .windows(2)
-                    .map(|w| (w[1][j] - w[0][j]).abs())
-                    .sum();
+                let travel: f64 = waypoints.windows(2).map(|w| (w[1][j] - w[0][j]).abs()).sum();
                 let limits = &self.description.joints[j];
                 trapezoid_duration(
                     travel,
@@ -325,7 +281,5 @@ fn home_joints(description: &RobotDescription) -> Joints {
 
 /// The joint that moves most between `a` and `b`, and by how much.
 fn largest_step(a: &Joints, b: &Joints) -> Option<(usize, f64)> {
-    (0..6)
-        .map(|j| (j, (b[j] - a[j]).abs()))
-        .max_by(|x, y| x.1.total_cmp(&y.1))
+    (0..6).map(|j| (j, (b[j] - a[j]).abs())).max_by(|x, y| x.1.total_cmp(&y.1))
 }

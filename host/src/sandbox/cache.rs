@@ -31,20 +31,13 @@ pub struct ComponentCache {
 impl ComponentCache {
     /// A cache in `directory` (none: memory only).
     pub fn new(directory: Option<PathBuf>) -> Self {
-        Self {
-            directory,
-            loaded: Mutex::new(HashMap::new()),
-        }
+        Self { directory, loaded: Mutex::new(HashMap::new()) }
     }
 
     /// The default location: `$MORTAR_CACHE_DIR`, else `$XDG_CACHE_HOME/mortar`, else
     /// `$HOME/.cache/mortar`.
     pub fn default_directory() -> Option<PathBuf> {
-        let env = |name| {
-            std::env::var_os(name)
-                .filter(|v| !v.is_empty())
-                .map(PathBuf::from)
-        };
+        let env = |name| std::env::var_os(name).filter(|v| !v.is_empty()).map(PathBuf::from);
         env("MORTAR_CACHE_DIR")
             .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("mortar")))
             .or_else(|| env("HOME").map(|d| d.join(".cache").join("mortar")))
@@ -56,10 +49,7 @@ impl ComponentCache {
         if let Some(component) = self.lock().get(&key) {
             return Ok((component.clone(), CacheSource::Memory));
         }
-        let file = self
-            .directory
-            .as_ref()
-            .map(|d| d.join(format!("{key:016x}.cwasm")));
+        let file = self.directory.as_ref().map(|d| d.join(format!("{key:016x}.cwasm")));
         let (component, source) = match file.as_deref().and_then(|f| read_precompiled(engine, f)) {
             Some(component) => (component, CacheSource::Disk),
             None => {
@@ -77,9 +67,7 @@ impl ComponentCache {
 
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<u64, Component>> {
         // A panic while holding the lock leaves a usable map; recover it.
-        self.loaded
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
+        self.loaded.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 }
 
@@ -107,8 +95,6 @@ fn read_precompiled(engine: &Engine, file: &Path) -> Option<Component> {
 
 /// Writes the precompiled component atomically: a temporary file, then a rename.
 fn write_precompiled(component: &Component, file: &Path) -> std::io::Result<()> {
-    let bytes = component
-        .serialize()
-        .map_err(|e| std::io::Error::other(e.to_string()))?;
+    let bytes = component.serialize().map_err(|e| std::io::Error::other(e.to_string()))?;
     crate::atomic_write::write(file, &bytes)
 }

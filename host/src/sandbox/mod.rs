@@ -81,10 +81,7 @@ pub struct SessionState {
 
 impl WasiView for SessionState {
     fn ctx(&mut self) -> WasiCtxView<'_> {
-        WasiCtxView {
-            ctx: &mut self.wasi,
-            table: &mut self.table,
-        }
+        WasiCtxView { ctx: &mut self.wasi, table: &mut self.table }
     }
 }
 
@@ -109,62 +106,38 @@ impl Sandbox {
         let engine = Engine::new(&config).map_err(|e| SandboxError::Engine(e.to_string()))?;
         start_epoch_ticker(&engine);
         let mut linker = Linker::new(&engine);
-        let link = |e: wasmtime::Error| SandboxError::Link {
-            what: "robot API".into(),
-            message: e.to_string(),
-        };
+        let link = |e: wasmtime::Error| SandboxError::Link { what: "robot API".into(), message: e.to_string() };
         wasmtime_wasi::p2::add_to_linker_sync(&mut linker).map_err(link)?;
-        bindings::PythonInterpreter::add_to_linker::<SessionState, HasSelf<ApiHost>>(
-            &mut linker,
-            |state| &mut state.api,
-        )
-        .map_err(link)?;
-        Ok(Self {
-            engine,
-            linker,
-            cache: cache::ComponentCache::new(cache_dir),
-            python: Mutex::new(None),
+        bindings::PythonInterpreter::add_to_linker::<SessionState, HasSelf<ApiHost>>(&mut linker, |state| {
+            &mut state.api
         })
+        .map_err(link)?;
+        Ok(Self { engine, linker, cache: cache::ComponentCache::new(cache_dir), python: Mutex::new(None) })
     }
 
     /// Compiles (or loads from the cache) a component and checks that it imports only
     /// what mortar grants. `what` names it in errors.
-    pub fn load_component(
-        &self,
-        what: &str,
-        wasm: &[u8],
-    ) -> Result<(Component, CacheSource), SandboxError> {
-        let (component, source) =
-            self.cache
-                .load(&self.engine, wasm)
-                .map_err(|e| SandboxError::Compile {
-                    what: what.into(),
-                    message: format!("{e:#}"),
-                })?;
+    pub fn load_component(&self, what: &str, wasm: &[u8]) -> Result<(Component, CacheSource), SandboxError> {
+        let (component, source) = self
+            .cache
+            .load(&self.engine, wasm)
+            .map_err(|e| SandboxError::Compile { what: what.into(), message: format!("{e:#}") })?;
         let refused = imports::refused_imports(&self.engine, &component);
         if !refused.is_empty() {
-            return Err(SandboxError::RefusedImports {
-                what: what.into(),
-                imports: refused,
-            });
+            return Err(SandboxError::RefusedImports { what: what.into(), imports: refused });
         }
         Ok((component, source))
     }
 
     /// The Python interpreter, compiled (or loaded from the cache) on first use.
-    fn python(
-        &self,
-    ) -> Result<(bindings::PythonInterpreterPre<SessionState>, CacheSource), SandboxError> {
+    fn python(&self) -> Result<(bindings::PythonInterpreterPre<SessionState>, CacheSource), SandboxError> {
         let mut slot = self.python.lock().unwrap_or_else(PoisonError::into_inner);
         if let Some((pre, _)) = slot.as_ref() {
             return Ok((pre.clone(), CacheSource::Memory));
         }
         let what = "Python interpreter";
         let (component, source) = self.load_component(what, PYTHON_GUEST)?;
-        let link = |e: wasmtime::Error| SandboxError::Link {
-            what: what.into(),
-            message: e.to_string(),
-        };
+        let link = |e: wasmtime::Error| SandboxError::Link { what: what.into(), message: e.to_string() };
         let instance_pre = self.linker.instantiate_pre(&component).map_err(link)?;
         let pre = bindings::PythonInterpreterPre::new(instance_pre).map_err(link)?;
         *slot = Some((pre.clone(), source));
@@ -194,19 +167,14 @@ impl Sandbox {
             memory_bytes: limits.memory_bytes as u64,
             max_recursion_depth: limits.max_recursion_depth,
         };
-        let result = instance.and_then(|instance| {
-            instance.call_run_script(&mut store, source, filename, script_limits)
-        });
+        let result =
+            instance.and_then(|instance| instance.call_run_script(&mut store, source, filename, script_limits));
         let run_ms = elapsed_ms(run_started);
 
         let ended = match result {
             Ok(Ok(())) => Ended::Completed,
             Ok(Err(failure)) => Ended::ScriptFailed(python::script_failure(failure)),
-            Err(error) => Ended::Trapped(trap::classify(
-                &error,
-                limits,
-                store.data().limiter.refused_growth_to,
-            )),
+            Err(error) => Ended::Trapped(trap::classify(&error, limits, store.data().limiter.refused_growth_to)),
         };
         let fuel_consumed = limits.fuel.saturating_sub(store.get_fuel().unwrap_or(0));
         let api = store.into_data().api;
@@ -214,12 +182,7 @@ impl Sandbox {
             ended,
             fuel_consumed,
             api,
-            timing: SandboxTiming {
-                component_source,
-                load_ms,
-                instantiate_ms,
-                run_ms,
-            },
+            timing: SandboxTiming { component_source, load_ms, instantiate_ms, run_ms },
         })
     }
 
@@ -235,10 +198,7 @@ impl Sandbox {
         store.limiter(|state| &mut state.limiter);
         // Fuel is on in the engine config, so setting it cannot fail.
         let _ = store.set_fuel(limits.fuel);
-        let ticks = limits
-            .deadline_ms
-            .div_ceil(EPOCH_TICK.as_millis().max(1) as u64)
-            .max(1);
+        let ticks = limits.deadline_ms.div_ceil(EPOCH_TICK.as_millis().max(1) as u64).max(1);
         store.set_epoch_deadline(ticks);
         store.epoch_deadline_trap();
         store

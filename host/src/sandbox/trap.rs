@@ -32,16 +32,9 @@ pub struct TrapReport {
 
 /// Classifies the error a guest call returned. `memory_refused_at` is the size of a
 /// memory growth the limiter refused during the run, if any.
-pub fn classify(
-    error: &wasmtime::Error,
-    limits: &Limits,
-    memory_refused_at: Option<usize>,
-) -> TrapReport {
+pub fn classify(error: &wasmtime::Error, limits: &Limits, memory_refused_at: Option<usize>) -> TrapReport {
     if let Some(limit) = error.downcast_ref::<HostCallLimitExceeded>() {
-        return report(
-            TrapKind::HostCallLimit,
-            format!("{limit}; the run was stopped"),
-        );
+        return report(TrapKind::HostCallLimit, format!("{limit}; the run was stopped"));
     }
     let trap = error.downcast_ref::<Trap>().copied();
     let mib = |bytes: usize| bytes as f64 / f64::from(1 << 20);

@@ -103,11 +103,7 @@ impl World {
             fixtures.push(Fixture {
                 name: obstacle.name.clone(),
                 pose: Transform::from_translation(Vec3::new(x, y, z)),
-                half_extents: Vec3::new(
-                    obstacle.size[0] / 2.0,
-                    obstacle.size[1] / 2.0,
-                    obstacle.size[2] / 2.0,
-                ),
+                half_extents: Vec3::new(obstacle.size[0] / 2.0, obstacle.size[1] / 2.0, obstacle.size[2] / 2.0),
             });
         }
         for fixture in &fixtures {
@@ -119,11 +115,7 @@ impl World {
             .filter_map(|object| {
                 let material = task.material_of(object)?;
                 let pose = Pose::from_array(object.pose);
-                let half = Vec3::new(
-                    material.size[0] / 2.0,
-                    material.size[1] / 2.0,
-                    material.size[2] / 2.0,
-                );
+                let half = Vec3::new(material.size[0] / 2.0, material.size[1] / 2.0, material.size[2] / 2.0);
                 let body = physics.add_piece(&pose.transform(), half, material.mass_kg);
                 Some(Piece {
                     name: object.name.clone(),
@@ -144,13 +136,7 @@ impl World {
                 center: Position::new(area.center[0], area.center[1], area.center[2]),
             })
             .collect();
-        let mut world = Self {
-            pieces,
-            areas,
-            fixtures,
-            held: None,
-            physics,
-        };
+        let mut world = Self { pieces, areas, fixtures, held: None, physics };
         world.settle();
         world
     }
@@ -180,12 +166,7 @@ impl World {
         let piece = &self.pieces[index];
         let transform = piece.pose.transform();
         let point = transform.translation + transform.rotation * piece.grasp_offset();
-        Pose {
-            x: point.x,
-            y: point.y,
-            z: point.z,
-            ..piece.pose
-        }
+        Pose { x: point.x, y: point.y, z: point.z, ..piece.pose }
     }
 
     /// The tool takes hold of piece `index`, keeping it where it is relative to the tool.

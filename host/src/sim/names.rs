@@ -4,10 +4,7 @@ use crate::action::{ActionError, ActionErrorKind};
 
 /// The comparison key of a name: lower case, letters and digits only.
 fn key(name: &str) -> String {
-    name.chars()
-        .filter(char::is_ascii_alphanumeric)
-        .map(|c| c.to_ascii_lowercase())
-        .collect()
+    name.chars().filter(char::is_ascii_alphanumeric).map(|c| c.to_ascii_lowercase()).collect()
 }
 
 /// The index of the candidate that `requested` names. `what` ("object", "area")
@@ -18,10 +15,7 @@ pub fn resolve<'a>(
     what: &str,
 ) -> Result<usize, ActionError> {
     let wanted = key(requested);
-    if let Some(index) = candidates
-        .clone()
-        .position(|name| !wanted.is_empty() && key(name) == wanted)
-    {
+    if let Some(index) = candidates.clone().position(|name| !wanted.is_empty() && key(name) == wanted) {
         return Ok(index);
     }
     let valid: Vec<&str> = candidates.collect();
@@ -29,11 +23,7 @@ pub fn resolve<'a>(
         ActionErrorKind::UnknownObject,
         format!(
             "there is no {what} named {requested:?}; valid {what} names: {}",
-            if valid.is_empty() {
-                "(none)".to_owned()
-            } else {
-                valid.join(", ")
-            }
+            if valid.is_empty() { "(none)".to_owned() } else { valid.join(", ") }
         ),
     ))
 }
@@ -47,19 +37,13 @@ mod tests {
     #[test]
     fn spelling_variants_name_the_same_object() {
         for spelling in ["brick_1", "Brick1", "brick1", "BRICK 1", "brick-1"] {
-            assert_eq!(
-                resolve(spelling, NAMES.into_iter(), "object").ok(),
-                Some(0),
-                "{spelling}"
-            );
+            assert_eq!(resolve(spelling, NAMES.into_iter(), "object").ok(), Some(0), "{spelling}");
         }
     }
 
     #[test]
     fn an_unknown_name_lists_the_valid_ones() {
-        let error = resolve("brick_9", NAMES.into_iter(), "object")
-            .err()
-            .map(|e| e.message);
+        let error = resolve("brick_9", NAMES.into_iter(), "object").err().map(|e| e.message);
         assert_eq!(
             error.as_deref(),
             Some("there is no object named \"brick_9\"; valid object names: brick_1, brick_2")

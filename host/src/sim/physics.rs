@@ -7,8 +7,8 @@
 //! 8 solver iterations, friction 0.7, no restitution.
 
 use rapier3d_f64::prelude::{
-    ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
-    RigidBodyType, SpringCoefficients,
+    ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
+    SpringCoefficients,
 };
 
 use crate::geometry::{Transform, Vec3};
@@ -55,12 +55,7 @@ impl Physics {
     }
 
     /// Adds a dynamic box of `mass_kg` with centre `pose`.
-    pub fn add_piece(
-        &mut self,
-        pose: &Transform,
-        half_extents: Vec3,
-        mass_kg: f64,
-    ) -> RigidBodyHandle {
+    pub fn add_piece(&mut self, pose: &Transform, half_extents: Vec3, mass_kg: f64) -> RigidBodyHandle {
         let body = RigidBodyBuilder::dynamic().pose(*pose).build();
         let handle = self.world.bodies.insert(body);
         let collider = ColliderBuilder::cuboid(half_extents.x, half_extents.y, half_extents.z)
@@ -68,9 +63,7 @@ impl Physics {
             .friction(FRICTION)
             .restitution(0.0)
             .build();
-        let PhysicsWorld {
-            colliders, bodies, ..
-        } = &mut self.world;
+        let PhysicsWorld { colliders, bodies, .. } = &mut self.world;
         colliders.insert_with_parent(collider, handle, bodies);
         handle
     }
@@ -129,8 +122,7 @@ impl Physics {
         self.world.bodies.iter().all(|(_, body)| {
             !body.is_dynamic()
                 || body.is_sleeping()
-                || (body.linvel().length() < REST_LINEAR_SPEED
-                    && body.angvel().length() < REST_ANGULAR_SPEED)
+                || (body.linvel().length() < REST_LINEAR_SPEED && body.angvel().length() < REST_ANGULAR_SPEED)
         })
     }
 }

@@ -49,10 +49,7 @@ impl ConditionCheck {
     /// Whether a failure of this check repeats errors the trace already reports (the
     /// refused actions), so that it must not be counted a second time.
     pub fn mirrors_refusals(&self) -> bool {
-        matches!(
-            self,
-            ConditionCheck::NoRefusedActions | ConditionCheck::NoCollisions
-        )
+        matches!(self, ConditionCheck::NoRefusedActions | ConditionCheck::NoCollisions)
     }
 }
 
@@ -85,17 +82,11 @@ pub struct ConditionOutcome {
 
 impl ConditionOutcome {
     fn met(detail: impl Into<String>) -> Self {
-        Self {
-            met: true,
-            detail: detail.into(),
-        }
+        Self { met: true, detail: detail.into() }
     }
 
     fn failed(detail: impl Into<String>) -> Self {
-        Self {
-            met: false,
-            detail: detail.into(),
-        }
+        Self { met: false, detail: detail.into() }
     }
 }
 
@@ -103,31 +94,23 @@ impl ConditionOutcome {
 pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> ConditionOutcome {
     let (trace, world) = (cell.trace(), &cell.world);
     match check {
-        ConditionCheck::PiecesAtTargets {
-            tolerance_mm,
-            angle_tolerance_deg,
-        } => pieces_at_targets(task, world, *tolerance_mm, *angle_tolerance_deg),
+        ConditionCheck::PiecesAtTargets { tolerance_mm, angle_tolerance_deg } => {
+            pieces_at_targets(task, world, *tolerance_mm, *angle_tolerance_deg)
+        }
         ConditionCheck::EffectorCheckedBeforeFirstGrasp => checked_before_first_grasp(trace),
         ConditionCheck::PlacedInAssemblyOrder => placed_in_order(task, trace),
         ConditionCheck::NoRefusedActions => no_refusals(trace),
         ConditionCheck::NoCollisions => no_collisions(trace),
-        ConditionCheck::SafeApproachRetreat {
-            distance_m,
-            tolerance_m,
-        } => safe_approach_retreat(trace, *distance_m, *tolerance_m),
-        ConditionCheck::StructureStable {
-            max_displacement_mm,
-            max_rotation_deg,
-        } => structure_stable(cell, *max_displacement_mm, *max_rotation_deg),
+        ConditionCheck::SafeApproachRetreat { distance_m, tolerance_m } => {
+            safe_approach_retreat(trace, *distance_m, *tolerance_m)
+        }
+        ConditionCheck::StructureStable { max_displacement_mm, max_rotation_deg } => {
+            structure_stable(cell, *max_displacement_mm, *max_rotation_deg)
+        }
     }
 }
 
-fn pieces_at_targets(
-    task: &TaskFile,
-    world: &World,
-    tolerance_mm: f64,
-    angle_tolerance_deg: f64,
-) -> ConditionOutcome {
+fn pieces_at_targets(task: &TaskFile, world: &World, tolerance_mm: f64, angle_tolerance_deg: f64) -> ConditionOutcome {
     let mut misses = Vec::new();
     for target in &task.targets {
         let Some(piece) = world.pieces.iter().find(|p| p.name == target.object) else {
@@ -137,10 +120,7 @@ fn pieces_at_targets(
         let error_mm = piece.pose.position().distance(&goal.position()) * 1000.0;
         let angle_deg = piece.pose.max_angle_difference(&goal).to_degrees();
         if error_mm > tolerance_mm || angle_deg > angle_tolerance_deg {
-            misses.push(format!(
-                "{} is {error_mm:.1} mm and {angle_deg:.1}° from its target",
-                piece.name
-            ));
+            misses.push(format!("{} is {error_mm:.1} mm and {angle_deg:.1}° from its target", piece.name));
         }
     }
     if misses.is_empty() {
@@ -154,23 +134,18 @@ fn pieces_at_targets(
 }
 
 fn checked_before_first_grasp(trace: &[TraceEntry]) -> ConditionOutcome {
-    let first_grasp = trace
-        .iter()
-        .position(|e| matches!(e.effect, Some(Effect::Grasped { .. })));
+    let first_grasp = trace.iter().position(|e| matches!(e.effect, Some(Effect::Grasped { .. })));
     let first_open = trace.iter().position(|e| {
         e.outcome.is_ok()
-            && matches!(
-                e.action,
-                crate::action::Action::CheckGripper | crate::action::Action::OpenGripper
-            )
+            && matches!(e.action, crate::action::Action::CheckGripper | crate::action::Action::OpenGripper)
     });
     match (first_open, first_grasp) {
-        (Some(open), Some(grasp)) if open < grasp => ConditionOutcome::met(format!(
-            "checked at action {open}, first grasp at action {grasp}"
-        )),
-        (_, Some(grasp)) => ConditionOutcome::failed(format!(
-            "the first grasp (action {grasp}) came before any gripper check"
-        )),
+        (Some(open), Some(grasp)) if open < grasp => {
+            ConditionOutcome::met(format!("checked at action {open}, first grasp at action {grasp}"))
+        }
+        (_, Some(grasp)) => {
+            ConditionOutcome::failed(format!("the first grasp (action {grasp}) came before any gripper check"))
+        }
         (_, None) => ConditionOutcome::failed("no piece was ever grasped"),
     }
 }
@@ -183,27 +158,16 @@ fn placed_in_order(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutcome {
             _ => None,
         })
         .collect();
-    let mut steps: Vec<(i64, &str)> = task
-        .targets
-        .iter()
-        .map(|t| (t.order, t.object.as_str()))
-        .collect();
+    let mut steps: Vec<(i64, &str)> = task.targets.iter().map(|t| (t.order, t.object.as_str())).collect();
     steps.sort_by_key(|(order, _)| *order);
-    let order_of = |name: &str| {
-        steps
-            .iter()
-            .find(|(_, object)| *object == name)
-            .map(|(order, _)| *order)
-    };
+    let order_of = |name: &str| steps.iter().find(|(_, object)| *object == name).map(|(order, _)| *order);
     let mut last = i64::MIN;
     for object in &releases {
         let Some(order) = order_of(object) else {
             continue;
         };
         if order < last {
-            return ConditionOutcome::failed(format!(
-                "{object} (step {order}) was placed after step {last}"
-            ));
+            return ConditionOutcome::failed(format!("{object} (step {order}) was placed after step {last}"));
         }
         last = order;
     }
@@ -214,12 +178,7 @@ fn no_refusals(trace: &[TraceEntry]) -> ConditionOutcome {
     let refused: Vec<String> = trace
         .iter()
         .enumerate()
-        .filter_map(|(i, e)| {
-            e.outcome
-                .as_ref()
-                .err()
-                .map(|error| format!("action {i} {}: {error}", e.action.name()))
-        })
+        .filter_map(|(i, e)| e.outcome.as_ref().err().map(|error| format!("action {i} {}: {error}", e.action.name())))
         .collect();
     if refused.is_empty() {
         ConditionOutcome::met("no action was refused")
@@ -247,26 +206,15 @@ fn no_collisions(trace: &[TraceEntry]) -> ConditionOutcome {
 }
 
 /// The grasps and releases of the trace, with their trace index and tool pose.
-fn handling_events(
-    trace: &[TraceEntry],
-) -> impl Iterator<Item = (usize, &'static str, &str, Pose)> {
-    trace
-        .iter()
-        .enumerate()
-        .filter_map(|(i, e)| match &e.effect {
-            Some(Effect::Grasped { object }) => Some((i, "grasp", object.as_str(), e.tool_after)),
-            Some(Effect::Released { object }) => {
-                Some((i, "release", object.as_str(), e.tool_after))
-            }
-            _ => None,
-        })
+fn handling_events(trace: &[TraceEntry]) -> impl Iterator<Item = (usize, &'static str, &str, Pose)> {
+    trace.iter().enumerate().filter_map(|(i, e)| match &e.effect {
+        Some(Effect::Grasped { object }) => Some((i, "grasp", object.as_str(), e.tool_after)),
+        Some(Effect::Released { object }) => Some((i, "release", object.as_str(), e.tool_after)),
+        _ => None,
+    })
 }
 
-fn safe_approach_retreat(
-    trace: &[TraceEntry],
-    distance_m: f64,
-    tolerance_m: f64,
-) -> ConditionOutcome {
+fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64) -> ConditionOutcome {
     let mut problems = Vec::new();
     let mut events = 0;
     for (index, what, object, at) in handling_events(trace) {
@@ -275,7 +223,9 @@ fn safe_approach_retreat(
         let approach = trace[..index].iter().rev().find(|e| e.is_motion());
         let retreat = trace[index + 1..].iter().find(|e| e.is_motion());
         match approach {
-            Some(m) if matches!(m.action, crate::action::Action::MoveTo(_)) && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
+            Some(m)
+                if matches!(m.action, crate::action::Action::MoveTo(_))
+                    && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
             Some(m) => problems.push(format!(
                 "the {what} of {object} (action {index}) was approached from {}, not {distance_m} m straight above",
                 describe_start(m, &at)
@@ -283,7 +233,9 @@ fn safe_approach_retreat(
             None => problems.push(format!("the {what} of {object} (action {index}) had no approach motion")),
         }
         match retreat {
-            Some(m) if matches!(m.action, crate::action::Action::MoveTo(_)) && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
+            Some(m)
+                if matches!(m.action, crate::action::Action::MoveTo(_))
+                    && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
             Some(m) => problems.push(format!(
                 "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
                 describe_end(m, &at)
@@ -292,9 +244,7 @@ fn safe_approach_retreat(
         }
     }
     if problems.is_empty() {
-        ConditionOutcome::met(format!(
-            "{events} grasps and releases, each approached and left {distance_m} m above"
-        ))
+        ConditionOutcome::met(format!("{events} grasps and releases, each approached and left {distance_m} m above"))
     } else {
         ConditionOutcome::failed(problems.join("; "))
     }
@@ -311,34 +261,19 @@ fn describe_end(motion: &TraceEntry, at: &Pose) -> String {
 
 fn relative(motion: &TraceEntry, point: &Pose, at: &Pose) -> String {
     let (dx, dy, dz) = (point.x - at.x, point.y - at.y, point.z - at.z);
-    let how = if matches!(motion.action, crate::action::Action::MoveTo(_)) {
-        "a straight move"
-    } else {
-        "a joint move"
-    };
-    format!(
-        "{dz:+.3} m vertically and {:.3} m sideways ({how})",
-        (dx * dx + dy * dy).sqrt()
-    )
+    let how =
+        if matches!(motion.action, crate::action::Action::MoveTo(_)) { "a straight move" } else { "a joint move" };
+    format!("{dz:+.3} m vertically and {:.3} m sideways ({how})", (dx * dx + dy * dy).sqrt())
 }
 
-fn structure_stable(
-    cell: &Cell,
-    max_displacement_mm: f64,
-    max_rotation_deg: f64,
-) -> ConditionOutcome {
+fn structure_stable(cell: &Cell, max_displacement_mm: f64, max_rotation_deg: f64) -> ConditionOutcome {
     let Some(drift) = cell.drift() else {
         return ConditionOutcome::failed("the stability run did not happen");
     };
     let moved: Vec<String> = drift
         .iter()
         .filter(|d| d.displacement_mm > max_displacement_mm || d.rotation_deg > max_rotation_deg)
-        .map(|d| {
-            format!(
-                "{} moved {:.1} mm and turned {:.1}°",
-                d.object, d.displacement_mm, d.rotation_deg
-            )
-        })
+        .map(|d| format!("{} moved {:.1} mm and turned {:.1}°", d.object, d.displacement_mm, d.rotation_deg))
         .collect();
     if moved.is_empty() {
         ConditionOutcome::met(format!(
@@ -346,9 +281,6 @@ fn structure_stable(
             crate::cell::STABILITY_RUN_S
         ))
     } else {
-        ConditionOutcome::failed(format!(
-            "the structure moved when physics ran on: {}",
-            moved.join("; ")
-        ))
+        ConditionOutcome::failed(format!("the structure moved when physics ran on: {}", moved.join("; ")))
     }
 }

@@ -5,9 +5,7 @@ mod conditions;
 mod schema;
 
 pub use conditions::{ConditionCheck, ConditionOutcome, evaluate};
-pub use schema::{
-    Area, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, Target, TaskFile,
-};
+pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, Target, TaskFile};
 
 use std::path::{Path, PathBuf};
 
@@ -26,18 +24,9 @@ impl Task {
     /// Loads a task file and the robot file it names (relative to the task file).
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let file: TaskFile = load::toml_file(path)?;
-        file.validate()
-            .map_err(|(field, problem)| LoadError::Invalid {
-                path: path.to_path_buf(),
-                field,
-                problem,
-            })?;
+        file.validate().map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
         let robot = RobotDescription::load(&relative_to(path, &file.robot))?;
-        Ok(Self {
-            path: path.to_path_buf(),
-            file,
-            robot,
-        })
+        Ok(Self { path: path.to_path_buf(), file, robot })
     }
 
     /// The reference program's path (relative to the task file).

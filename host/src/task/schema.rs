@@ -117,28 +117,19 @@ impl TaskFile {
         let mut kinds = HashSet::new();
         for (i, material) in self.materials.iter().enumerate() {
             if !kinds.insert(material.kind.as_str()) {
-                return Err((
-                    format!("materials[{i}].kind"),
-                    format!("`{}` appears twice", material.kind),
-                ));
+                return Err((format!("materials[{i}].kind"), format!("`{}` appears twice", material.kind)));
             }
             if !(material.size.iter().all(|v| v.is_finite() && *v > 0.0)
                 && material.mass_kg.is_finite()
                 && material.mass_kg > 0.0)
             {
-                return Err((
-                    format!("materials[{i}]"),
-                    "size and mass_kg must be positive".to_owned(),
-                ));
+                return Err((format!("materials[{i}]"), "size and mass_kg must be positive".to_owned()));
             }
         }
         let mut names = HashSet::new();
         for (i, object) in self.objects.iter().enumerate() {
             if !names.insert(object.name.as_str()) {
-                return Err((
-                    format!("objects[{i}].name"),
-                    format!("`{}` appears twice", object.name),
-                ));
+                return Err((format!("objects[{i}].name"), format!("`{}` appears twice", object.name)));
             }
             if !kinds.contains(object.kind.as_str()) {
                 return Err((
@@ -152,10 +143,7 @@ impl TaskFile {
             finite(&format!("areas[{i}].center"), &area.center)?;
             positive(&format!("areas[{i}].size"), &area.size)?;
             if area.table && area.center[2] <= 0.0 {
-                return Err((
-                    format!("areas[{i}].center"),
-                    "a table's surface must be above the floor (Z > 0)".into(),
-                ));
+                return Err((format!("areas[{i}].center"), "a table's surface must be above the floor (Z > 0)".into()));
             }
         }
         for (i, obstacle) in self.obstacles.iter().enumerate() {
@@ -171,20 +159,14 @@ impl TaskFile {
                 ));
             }
             if !orders.insert(target.order) {
-                return Err((
-                    format!("targets[{i}].order"),
-                    format!("order {} appears twice", target.order),
-                ));
+                return Err((format!("targets[{i}].order"), format!("order {} appears twice", target.order)));
             }
             finite(&format!("targets[{i}].pose"), &target.pose)?;
         }
         let mut ids = HashSet::new();
         for (i, condition) in self.conditions.iter().enumerate() {
             if !ids.insert(condition.id.as_str()) {
-                return Err((
-                    format!("conditions[{i}].id"),
-                    format!("`{}` appears twice", condition.id),
-                ));
+                return Err((format!("conditions[{i}].id"), format!("`{}` appears twice", condition.id)));
             }
         }
         Ok(())
@@ -192,9 +174,7 @@ impl TaskFile {
 
     /// The material of an object.
     pub fn material_of(&self, object: &ObjectSpec) -> Option<&Material> {
-        self.materials
-            .iter()
-            .find(|material| material.kind == object.kind)
+        self.materials.iter().find(|material| material.kind == object.kind)
     }
 }
 
