@@ -101,7 +101,7 @@ fn a_missing_task_file_exits_2_naming_it() {
 fn an_invalid_task_file_exits_2_naming_the_line_and_field() {
     let dir = scratch("invalid-task");
     let original = std::fs::read_to_string(common::smoke_task_path()).unwrap();
-    let broken = original.replace("mass_kg = 2.0", "mass_kg = \"heavy\"");
+    let broken = original.replace("mass_kg = 12.0", "mass_kg = \"heavy\"");
     let task = write(&dir, "task.toml", &broken);
     let output = mortar(&["run", &task]);
     assert_eq!(output.status.code(), Some(2));
@@ -115,9 +115,10 @@ fn an_invalid_task_file_exits_2_naming_the_line_and_field() {
 #[test]
 fn a_task_that_names_a_missing_object_exits_2_naming_the_field() {
     let dir = scratch("bad-reference");
-    let original = std::fs::read_to_string(common::smoke_task_path())
-        .unwrap()
-        .replace("../robots/demo-arm.toml", &common::root().join("robots/demo-arm.toml").display().to_string());
+    let original = std::fs::read_to_string(common::smoke_task_path()).unwrap().replace(
+        "../robots/abb-irb6700-235-265.toml",
+        &common::root().join("robots/abb-irb6700-235-265.toml").display().to_string(),
+    );
     let broken = original.replacen("object = \"brick_2\"", "object = \"brick_7\"", 1);
     let task = write(&dir, "task.toml", &broken);
     let output = mortar(&["run", &task, "--program", &write(&dir, "p.py", "pass\n")]);

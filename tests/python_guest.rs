@@ -55,14 +55,17 @@ fn poses_are_lists_so_arithmetic_on_them_works_and_tuples_are_accepted() {
          print(round(p[2] + 0.3, 3), a)\n",
     );
     assert_eq!(report["executable"], true, "{report:#}");
-    assert_eq!(report["output"], "0.8 [0.8, -0.8, 0.4]\n");
-    assert_eq!(report["trace"][1]["arguments"]["object_position"], serde_json::json!([0.6, -0.8, 0.8, 0.0, 0.0, 0.0]));
+    assert_eq!(report["output"], "0.82 [1.6, -0.65, 0.42]\n");
+    let sent: Vec<f64> = serde_json::from_value(report["trace"][1]["arguments"]["object_position"].clone()).unwrap();
+    let expected = [1.3, -0.4, 0.82, 0.0, 0.0, 0.0];
+    // The brick rests on the table as physics settled it: within micrometres of its file pose.
+    assert!(sent.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-5), "{sent:?}");
 }
 
 #[test]
 fn keyword_arguments_bind_by_the_paper_parameter_names() {
     let report = report_of("p = get_place_position(object_name='brick_1', assembly_order=1)\nprint(p[:3])\n");
-    assert_eq!(report["output"], "[0.7, 0.8, 0.5]\n");
+    assert_eq!(report["output"], "[1.5, 0.9, 0.52]\n");
     let report = report_of("get_place_position(1, 'brick_1', colour='red')\n");
     let errors = errors(&report);
     assert_eq!(errors[0].0, "runtime");

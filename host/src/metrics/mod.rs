@@ -40,6 +40,9 @@ pub struct ConditionReport {
     /// Whether a failure repeats refusals already counted as errors.
     #[serde(skip)]
     mirrors_refusals: bool,
+    /// Whether the run showed a violation (not only stopped before the condition).
+    #[serde(skip)]
+    violated: bool,
 }
 
 /// How the program ended.
@@ -121,6 +124,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
                 met: outcome.met,
                 detail: outcome.detail,
                 mirrors_refusals: condition.check.mirrors_refusals(),
+                violated: outcome.violated,
             }
         })
         .collect();
@@ -162,8 +166,9 @@ fn refusal_category(error: &ActionError) -> ErrorCategory {
     if error.kind.is_wrong_action() { ErrorCategory::WrongAction } else { ErrorCategory::WrongParameter }
 }
 
-/// The errors of a run: every refused action, the way the program ended, and (when
-/// it ran to the end) every unmet condition.
+/// The errors of a run: every refused action, the way the program ended, and every
+/// unmet condition that is not already one of those errors. A run that stopped early
+/// counts only the conditions it visibly violated, not those it never got to.
 fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -> Vec<ErrorReport> {
     let mut errors: Vec<ErrorReport> = cell
         .trace()
@@ -177,21 +182,22 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
         })
         .collect();
     match ended {
-        Ended::Completed => {
-            errors.extend(conditions.iter().filter(|c| !c.met && !c.mirrors_refusals).map(|c| ErrorReport {
-                category: match c.category {
-                    ConditionCategory::Action => ErrorCategory::WrongAction,
-                    ConditionCategory::Parameter => ErrorCategory::WrongParameter,
-                },
-                message: format!("condition {} not met: {} ({})", c.id, c.description, c.detail),
-                line: None,
-            }));
-        }
+        Ended::Completed => {}
         Ended::ScriptFailed(failure) => attach_failure(&mut errors, cell, failure),
         Ended::Trapped(trap) => {
             errors.push(ErrorReport { category: ErrorCategory::Runtime, message: trap.message.clone(), line: None })
         }
     }
+    let completed = matches!(ended, Ended::Completed);
+    let counted = |c: &&ConditionReport| !c.met && !c.mirrors_refusals && (completed || c.violated);
+    errors.extend(conditions.iter().filter(counted).map(|c| ErrorReport {
+        category: match c.category {
+            ConditionCategory::Action => ErrorCategory::WrongAction,
+            ConditionCategory::Parameter => ErrorCategory::WrongParameter,
+        },
+        message: format!("condition {} not met: {} ({})", c.id, c.description, c.detail),
+        line: None,
+    }));
     errors
 }
 

@@ -180,23 +180,49 @@ mod tests {
         assert!((frames.flange.rotation * Vec3::Z - Vec3::X).length() < 1e-12);
     }
 
-    #[test]
-    fn every_inverse_solution_reproduces_the_pose() {
-        let model = irb6700();
-        let q = [0.3, 0.2, -0.4, 0.5, 0.8, -1.0];
-        let flange = model.forward(&q);
-        let solutions = model.inverse(&flange, &q);
-        assert_eq!(solutions.len(), 8);
-        for s in &solutions {
-            let back = model.forward(s);
-            assert!((back.translation - flange.translation).length() < 1e-9);
-            assert!(back.rotation.angle_between(flange.rotation) < 1e-9);
+    /// The largest element difference of two rotation matrices (precise near zero,
+    /// unlike an angle from acos).
+    fn rotation_difference(a: Quat, b: Quat) -> f64 {
+        let (a, b) = (Mat3::from_quat(a), Mat3::from_quat(b));
+        (a - b).to_cols_array().iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
+    /// A small deterministic generator (SplitMix64) for reproducible random joints.
+    struct Random(u64);
+
+    impl Random {
+        fn unit(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            (z ^ (z >> 31)) as f64 / u64::MAX as f64
         }
-        assert!(
-            solutions
-                .iter()
-                .any(|s| { s.iter().zip(&q).all(|(a, b)| crate::geometry::wrap_angle(a - b).abs() < 1e-9) })
-        );
+
+        fn between(&mut self, low: f64, high: f64) -> f64 {
+            low + (high - low) * self.unit()
+        }
+    }
+
+    #[test]
+    fn inverse_then_forward_round_trips_within_a_nanometre_over_random_poses() {
+        let model = irb6700();
+        // The IRB6700's joint ranges, kept off the wrist singularity (θ5 = 0).
+        let ranges = [(-170.0, 170.0), (-65.0, 85.0), (-180.0, 70.0), (-300.0, 300.0), (5.0, 130.0), (-360.0, 360.0)];
+        let mut random = Random(7);
+        for _ in 0..2000 {
+            let q: Joints = std::array::from_fn(|i| random.between(ranges[i].0, ranges[i].1).to_radians());
+            let flange = model.forward(&q);
+            let solutions = model.inverse(&flange, &q);
+            assert!(solutions.len() >= 2, "{q:?} gave {} solutions", solutions.len());
+            for solution in &solutions {
+                let back = model.forward(solution);
+                assert!((back.translation - flange.translation).length() < 1e-9, "{q:?} → {solution:?}");
+                assert!(rotation_difference(back.rotation, flange.rotation) < 1e-9, "{q:?} → {solution:?}");
+            }
+            let same = |s: &Joints| s.iter().zip(&q).all(|(a, b)| crate::geometry::wrap_angle(a - b).abs() < 1e-7);
+            assert!(solutions.iter().any(same), "{q:?} is not among its own solutions {solutions:?}");
+        }
     }
 
     #[test]

@@ -59,11 +59,11 @@ pub struct Robot {
 }
 
 impl Robot {
-    /// The robot at its home joints with the gripper closed, as robots are often parked:
-    /// a program must check or open it before the first grasp.
+    /// The robot at its home joints with the gripper open. Checking the gripper before
+    /// the first grasp is a condition of the tasks, not something the simulation forces.
     pub fn new(description: RobotDescription) -> Self {
         let joints = home_joints(&description);
-        Self { description, joints, gripper_closed: true, suction_on: false }
+        Self { description, joints, gripper_closed: false, suction_on: false }
     }
 
     pub fn robot_type(&self) -> RobotType {
@@ -282,4 +282,75 @@ fn home_joints(description: &RobotDescription) -> Joints {
 /// The joint that moves most between `a` and `b`, and by how much.
 fn largest_step(a: &Joints, b: &Joints) -> Option<(usize, f64)> {
     (0..6).map(|j| (j, (b[j] - a[j]).abs())).max_by(|x, y| x.1.total_cmp(&y.1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn irb6700() -> Robot {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/abb-irb6700-235-265.toml");
+        Robot::new(RobotDescription::load(&path).expect("the IRB6700 file loads"))
+    }
+
+    #[test]
+    fn a_single_joint_move_takes_its_hand_computed_time() {
+        let robot = irb6700();
+        let mut target = robot.joints;
+        target[0] += 90f64.to_radians();
+        // Joint 1 at half its 100 °/s and 250 °/s²: 50 °/s, 125 °/s². Ramping to speed
+        // takes 0.4 s and 20°, so 90° take 90/50 + 50/125 = 2.2 s.
+        let plan = robot.plan_joints(target).expect("within limits");
+        assert!((plan.duration_s - 2.2).abs() < 1e-9, "{}", plan.duration_s);
+    }
+
+    #[test]
+    fn a_straight_move_down_is_timed_by_the_tool_speed() {
+        let robot = irb6700();
+        let start = robot.tool_pose();
+        // 0.3 m at 0.5 m/s with 1 m/s²: 0.5 s of ramps, 0.05 m of them each way, 1.1 s.
+        let plan = robot.plan_linear(&start.raised(-0.3)).expect("reachable");
+        assert!((plan.duration_s - 1.1).abs() < 1e-9, "{}", plan.duration_s);
+        let end = robot.tool_pose_at(&plan.end());
+        assert!((end.z - (start.z - 0.3)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_joint_target_beyond_its_limit_is_refused_naming_the_joint() {
+        let robot = irb6700();
+        let mut target = robot.joints;
+        target[1] = 90f64.to_radians();
+        let error = robot.plan_joints(target).expect_err("joint 2 stops at 85°");
+        assert_eq!(error.kind, ActionErrorKind::LimitExceeded);
+        assert!(error.message.starts_with("joint 2 would be at 90.0°, its range is -65° to 85°"), "{}", error.message);
+    }
+
+    #[test]
+    fn a_pose_out_of_reach_is_unreachable() {
+        let robot = irb6700();
+        let far = Pose { x: 4.0, y: 0.0, z: 1.0, yaw: 0.0, pitch: 0.0, roll: 0.0 };
+        let error = robot.plan_joints_to(&far).expect_err("4 m is beyond a 2.65 m arm");
+        assert_eq!(error.kind, ActionErrorKind::Unreachable);
+        let error = robot.plan_linear(&far).expect_err("the line leaves the reach");
+        assert_eq!(error.kind, ActionErrorKind::Unreachable);
+        assert!(error.message.starts_with("the straight line stops at"), "{}", error.message);
+    }
+
+    #[test]
+    fn a_pose_that_needs_joint_1_past_170_degrees_breaks_a_limit() {
+        let robot = irb6700();
+        // Straight behind the robot: joint 1 would have to turn 180°.
+        let behind = Pose { x: -2.0, y: 0.0, z: 0.5, yaw: 0.0, pitch: 0.0, roll: 0.0 };
+        let error = robot.plan_joints_to(&behind).expect_err("behind the robot");
+        assert_eq!(error.kind, ActionErrorKind::LimitExceeded, "{}", error.message);
+    }
+
+    #[test]
+    fn the_home_pose_points_the_tool_straight_down() {
+        let robot = irb6700();
+        let home = robot.tool_pose();
+        assert!((home.x - 1.5025).abs() < 1e-9 && home.y.abs() < 1e-9 && (home.z - 1.665).abs() < 1e-9, "{home:?}");
+        let down = robot.tool_transform(&robot.joints).rotation * Vec3::Z;
+        assert!((down - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-9);
+    }
 }

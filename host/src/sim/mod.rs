@@ -161,12 +161,14 @@ impl World {
         self.held_index().map(|index| &self.pieces[index])
     }
 
-    /// The grasp pose of piece `index` where it lies now.
+    /// The grasp pose of piece `index` where it lies now, to the micrometre and
+    /// microradian (what a perception system could report; it hides solver noise).
     pub fn grasp_pose(&self, index: usize) -> Pose {
         let piece = &self.pieces[index];
         let transform = piece.pose.transform();
         let point = transform.translation + transform.rotation * piece.grasp_offset();
-        Pose { x: point.x, y: point.y, z: point.z, ..piece.pose }
+        let pose = Pose { x: point.x, y: point.y, z: point.z, ..piece.pose };
+        Pose::from_array(pose.as_array().map(|v| (v * 1e6).round() / 1e6))
     }
 
     /// The tool takes hold of piece `index`, keeping it where it is relative to the tool.

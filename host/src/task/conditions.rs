@@ -77,16 +77,25 @@ fn default_angle_tolerance_deg() -> f64 {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConditionOutcome {
     pub met: bool,
+    /// For an unmet condition: whether the run showed a violation (a brick placed out of
+    /// order), rather than only not getting that far (a run that stopped early).
+    pub violated: bool,
     pub detail: String,
 }
 
 impl ConditionOutcome {
     fn met(detail: impl Into<String>) -> Self {
-        Self { met: true, detail: detail.into() }
+        Self { met: true, violated: false, detail: detail.into() }
     }
 
-    fn failed(detail: impl Into<String>) -> Self {
-        Self { met: false, detail: detail.into() }
+    /// Unmet because of something the program did.
+    fn violated(detail: impl Into<String>) -> Self {
+        Self { met: false, violated: true, detail: detail.into() }
+    }
+
+    /// Unmet, but only because the run did not get there.
+    fn not_reached(detail: impl Into<String>) -> Self {
+        Self { met: false, violated: false, detail: detail.into() }
     }
 }
 
@@ -95,7 +104,7 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
     let (trace, world) = (cell.trace(), &cell.world);
     match check {
         ConditionCheck::PiecesAtTargets { tolerance_mm, angle_tolerance_deg } => {
-            pieces_at_targets(task, world, *tolerance_mm, *angle_tolerance_deg)
+            pieces_at_targets(task, trace, world, *tolerance_mm, *angle_tolerance_deg)
         }
         ConditionCheck::EffectorCheckedBeforeFirstGrasp => checked_before_first_grasp(trace),
         ConditionCheck::PlacedInAssemblyOrder => placed_in_order(task, trace),
@@ -110,17 +119,27 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
     }
 }
 
-fn pieces_at_targets(task: &TaskFile, world: &World, tolerance_mm: f64, angle_tolerance_deg: f64) -> ConditionOutcome {
+fn pieces_at_targets(
+    task: &TaskFile,
+    trace: &[TraceEntry],
+    world: &World,
+    tolerance_mm: f64,
+    angle_tolerance_deg: f64,
+) -> ConditionOutcome {
+    let released =
+        |name: &str| trace.iter().any(|e| matches!(&e.effect, Some(Effect::Released { object }) if object == name));
     let mut misses = Vec::new();
+    let mut misplaced = false;
     for target in &task.targets {
         let Some(piece) = world.pieces.iter().find(|p| p.name == target.object) else {
             continue;
         };
         let goal = Pose::from_array(target.pose);
         let error_mm = piece.pose.position().distance(&goal.position()) * 1000.0;
-        let angle_deg = piece.pose.max_angle_difference(&goal).to_degrees();
+        let angle_deg = piece.pose.rotation_angle_to(&goal).to_degrees();
         if error_mm > tolerance_mm || angle_deg > angle_tolerance_deg {
             misses.push(format!("{} is {error_mm:.1} mm and {angle_deg:.1}° from its target", piece.name));
+            misplaced |= released(&piece.name);
         }
     }
     if misses.is_empty() {
@@ -128,8 +147,10 @@ fn pieces_at_targets(task: &TaskFile, world: &World, tolerance_mm: f64, angle_to
             "all {} pieces within {tolerance_mm} mm and {angle_tolerance_deg}°",
             task.targets.len()
         ))
+    } else if misplaced {
+        ConditionOutcome::violated(summarize(&misses))
     } else {
-        ConditionOutcome::failed(misses.join("; "))
+        ConditionOutcome::not_reached(summarize(&misses))
     }
 }
 
@@ -144,9 +165,9 @@ fn checked_before_first_grasp(trace: &[TraceEntry]) -> ConditionOutcome {
             ConditionOutcome::met(format!("checked at action {open}, first grasp at action {grasp}"))
         }
         (_, Some(grasp)) => {
-            ConditionOutcome::failed(format!("the first grasp (action {grasp}) came before any gripper check"))
+            ConditionOutcome::violated(format!("the first grasp (action {grasp}) came before any gripper check"))
         }
-        (_, None) => ConditionOutcome::failed("no piece was ever grasped"),
+        (_, None) => ConditionOutcome::not_reached("no piece was ever grasped"),
     }
 }
 
@@ -167,7 +188,7 @@ fn placed_in_order(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutcome {
             continue;
         };
         if order < last {
-            return ConditionOutcome::failed(format!("{object} (step {order}) was placed after step {last}"));
+            return ConditionOutcome::violated(format!("{object} (step {order}) was placed after step {last}"));
         }
         last = order;
     }
@@ -183,7 +204,7 @@ fn no_refusals(trace: &[TraceEntry]) -> ConditionOutcome {
     if refused.is_empty() {
         ConditionOutcome::met("no action was refused")
     } else {
-        ConditionOutcome::failed(refused.join("; "))
+        ConditionOutcome::violated(refused.join("; "))
     }
 }
 
@@ -201,7 +222,7 @@ fn no_collisions(trace: &[TraceEntry]) -> ConditionOutcome {
     if collisions.is_empty() {
         ConditionOutcome::met("no motion would have collided")
     } else {
-        ConditionOutcome::failed(collisions.join("; "))
+        ConditionOutcome::violated(collisions.join("; "))
     }
 }
 
@@ -216,6 +237,7 @@ fn handling_events(trace: &[TraceEntry]) -> impl Iterator<Item = (usize, &'stati
 
 fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64) -> ConditionOutcome {
     let mut problems = Vec::new();
+    let mut unfinished = None;
     let mut events = 0;
     for (index, what, object, at) in handling_events(trace) {
         events += 1;
@@ -240,14 +262,28 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
                 "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
                 describe_end(m, &at)
             )),
-            None => problems.push(format!("after the {what} of {object} (action {index}) the tool did not move away")),
+            None => {
+                unfinished = Some(format!("after the {what} of {object} (action {index}) the tool did not move away"))
+            }
         }
     }
-    if problems.is_empty() {
-        ConditionOutcome::met(format!("{events} grasps and releases, each approached and left {distance_m} m above"))
-    } else {
-        ConditionOutcome::failed(problems.join("; "))
+    match (problems.is_empty(), unfinished) {
+        (true, None) => ConditionOutcome::met(format!(
+            "{events} grasps and releases, each approached and left {distance_m} m above"
+        )),
+        (true, Some(unfinished)) => ConditionOutcome::not_reached(unfinished),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)),
     }
+}
+
+/// The first few problems of a list, and how many more there are.
+fn summarize(problems: &[String]) -> String {
+    const SHOWN: usize = 3;
+    let mut text = problems.iter().take(SHOWN).cloned().collect::<Vec<_>>().join("; ");
+    if problems.len() > SHOWN {
+        text.push_str(&format!("; and {} more", problems.len() - SHOWN));
+    }
+    text
 }
 
 /// Where a motion started, relative to the point it led to.
@@ -268,7 +304,7 @@ fn relative(motion: &TraceEntry, point: &Pose, at: &Pose) -> String {
 
 fn structure_stable(cell: &Cell, max_displacement_mm: f64, max_rotation_deg: f64) -> ConditionOutcome {
     let Some(drift) = cell.drift() else {
-        return ConditionOutcome::failed("the stability run did not happen");
+        return ConditionOutcome::not_reached("the stability run did not happen");
     };
     let moved: Vec<String> = drift
         .iter()
@@ -281,6 +317,6 @@ fn structure_stable(cell: &Cell, max_displacement_mm: f64, max_rotation_deg: f64
             crate::cell::STABILITY_RUN_S
         ))
     } else {
-        ConditionOutcome::failed(format!("the structure moved when physics ran on: {}", moved.join("; ")))
+        ConditionOutcome::violated(format!("the structure moved when physics ran on: {}", moved.join("; ")))
     }
 }
