@@ -16,6 +16,10 @@ pub struct BenchArgs {
     /// The task whose scene the benchmark programs use.
     #[arg(long, default_value = "tasks/00-pick-and-place.toml")]
     task: PathBuf,
+    /// A task whose reference program is timed end to end (instantiate, run, simulate,
+    /// settle, metrics).
+    #[arg(long, default_value = "tasks/01-brick-wall.toml")]
+    end_to_end: PathBuf,
     /// Repetitions of each measurement.
     #[arg(long, default_value_t = 50)]
     iterations: usize,
@@ -29,7 +33,18 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         Ok(task) => task,
         Err(error) => return bad_input(error),
     };
-    match measure(&task, args.iterations.max(1)) {
+    let end_to_end = match Task::load(&args.end_to_end) {
+        Ok(task) => task,
+        Err(error) => return bad_input(error),
+    };
+    let reference = match Program::load(&end_to_end.reference_program()) {
+        Ok(program) => program,
+        Err(error) => return bad_input(error),
+    };
+    match measure(&task, args.iterations.max(1)).and_then(|mut lines| {
+        lines.extend(measure_end_to_end(&end_to_end, &reference, args.iterations.max(1))?);
+        Ok(lines)
+    }) {
         Ok(lines) => {
             for line in lines {
                 println!("{line}");
@@ -88,6 +103,27 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> 
         describe_ms(&runs)
     ));
     Ok(lines)
+}
+
+/// A task's reference program, end to end, in one process with a warm sandbox.
+fn measure_end_to_end(task: &Task, program: &Program, iterations: usize) -> Result<Vec<String>, SandboxError> {
+    let sandbox = Sandbox::new(Sandbox::default_cache_dir())?;
+    let once = || {
+        let started = std::time::Instant::now();
+        let run = run::run(&sandbox, task.clone(), program.clone(), Limits::default())?;
+        let report = run.report();
+        let met = report.task_met();
+        let simulated = report.working_time_s;
+        Ok::<_, SandboxError>((started.elapsed().as_secs_f64() * 1000.0, simulated, met))
+    };
+    let (_, simulated, met) = once()?;
+    let wall = repeat(iterations, || once().map(|(ms, _, _)| ms))?;
+    let ratio = simulated * 1000.0 / median(&wall);
+    Ok(vec![format!(
+        "{} end to end (instantiate, run, physics, settle, metrics; task met: {met}): {}; {simulated:.1} s simulated, {ratio:.0}× faster than real time",
+        task.file.id,
+        describe_ms(&wall)
+    )])
 }
 
 /// A program of exactly 100 robot calls: moves up and down over the first piece.

@@ -140,21 +140,13 @@ impl Robot {
             ));
         }
         let mut best: Option<(f64, Joints)> = None;
-        let mut nearest_violation: Option<(f64, String)> = None;
+        let mut nearest_violation: Option<(f64, Joints)> = None;
         for solution in solutions {
             let candidate = self.unwrap_near(&solution, near);
             let distance: f64 = candidate.iter().zip(near).map(|(a, b)| (a - b).powi(2)).sum();
-            match self.limit_violation(&candidate) {
-                None => {
-                    if best.as_ref().is_none_or(|(d, _)| distance < *d) {
-                        best = Some((distance, candidate));
-                    }
-                }
-                Some(violation) => {
-                    if nearest_violation.as_ref().is_none_or(|(d, _)| distance < *d) {
-                        nearest_violation = Some((distance, violation));
-                    }
-                }
+            let slot = if self.within_limits(&candidate) { &mut best } else { &mut nearest_violation };
+            if slot.as_ref().is_none_or(|(d, _)| distance < *d) {
+                *slot = Some((distance, candidate));
             }
         }
         match (best, nearest_violation) {
@@ -166,7 +158,7 @@ impl Robot {
                     tool.translation.x,
                     tool.translation.y,
                     tool.translation.z,
-                    violation.map(|(_, v)| v).unwrap_or_default()
+                    violation.and_then(|(_, q)| self.limit_violation(&q)).unwrap_or_default()
                 ),
             )),
         }
@@ -178,16 +170,27 @@ impl Robot {
         std::array::from_fn(|i| near[i] + wrap_angle(q[i] - near[i]))
     }
 
-    /// The first joint outside its limits, in words.
-    pub fn limit_violation(&self, q: &Joints) -> Option<String> {
-        self.description.joints.iter().zip(q).find_map(|(limits, value)| {
+    /// The first joint outside its limits.
+    fn violating_joint(&self, q: &Joints) -> Option<(usize, f64)> {
+        self.description.joints.iter().zip(q).enumerate().find_map(|(i, (limits, value))| {
             let degrees = value.to_degrees();
-            (degrees < limits.min_deg - 1e-9 || degrees > limits.max_deg + 1e-9).then(|| {
-                format!(
-                    "{} would be at {degrees:.1}°, its range is {}° to {}°",
-                    limits.name, limits.min_deg, limits.max_deg
-                )
-            })
+            (degrees < limits.min_deg - 1e-9 || degrees > limits.max_deg + 1e-9).then_some((i, degrees))
+        })
+    }
+
+    /// Whether every joint is within its limits.
+    pub fn within_limits(&self, q: &Joints) -> bool {
+        self.violating_joint(q).is_none()
+    }
+
+    /// The first joint outside its limits, in words (for error messages).
+    pub fn limit_violation(&self, q: &Joints) -> Option<String> {
+        self.violating_joint(q).map(|(i, degrees)| {
+            let limits = &self.description.joints[i];
+            format!(
+                "{} would be at {degrees:.1}°, its range is {}° to {}°",
+                limits.name, limits.min_deg, limits.max_deg
+            )
         })
     }
 

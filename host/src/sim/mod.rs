@@ -219,3 +219,66 @@ impl World {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A table at 0.42 m and bricks at the given centres.
+    fn world_with_bricks(centres: &[[f64; 3]]) -> World {
+        let mut text = String::from(
+            r#"id = "t"
+title = "t"
+robot = "r.toml"
+reference_program = "p.py"
+description = "d"
+chain_of_action = []
+targets = []
+conditions = []
+
+[[areas]]
+name = "table"
+center = [0.0, 0.0, 0.42]
+size = [1.0, 1.0]
+
+[[materials]]
+kind = "brick"
+size = [0.2, 0.2, 0.2]
+mass_kg = 12.0
+held_by = "gripper"
+"#,
+        );
+        for (i, [x, y, z]) in centres.iter().enumerate() {
+            text.push_str(&format!(
+                "\n[[objects]]\nname = \"brick_{i}\"\nkind = \"brick\"\npose = [{x}, {y}, {z}, 0.0, 0.0, 0.0]\n"
+            ));
+        }
+        let task: TaskFile = toml::from_str(&text).expect("the test task parses");
+        World::from_task(&task)
+    }
+
+    #[test]
+    fn a_column_of_three_bricks_settles_without_sagging() {
+        let mut world = world_with_bricks(&[[0.0, 0.0, 0.52], [0.0, 0.0, 0.72], [0.0, 0.0, 0.92]]);
+        world.run_on(2.0);
+        for (piece, z) in world.pieces.iter().zip([0.52, 0.72, 0.92]) {
+            let sag_mm = (z - piece.pose.z) * 1000.0;
+            assert!(sag_mm.abs() < 0.1, "{} sags {sag_mm} mm", piece.name);
+        }
+    }
+
+    #[test]
+    fn a_brick_let_go_above_the_table_falls_and_rests_on_it() {
+        let world = world_with_bricks(&[[0.1, 0.0, 0.57]]);
+        let piece = &world.pieces[0];
+        assert!((piece.pose.z - 0.52).abs() < 0.001, "{:?}", piece.pose);
+        assert!((piece.pose.x - 0.1).abs() < 0.001);
+    }
+
+    #[test]
+    fn a_brick_mostly_over_the_edge_tips_off_the_table() {
+        // The table ends at x = 0.5; the brick's centre is 5 cm beyond it.
+        let world = world_with_bricks(&[[0.55, 0.0, 0.52]]);
+        assert!(world.pieces[0].pose.z < 0.3, "{:?}", world.pieces[0].pose);
+    }
+}

@@ -2,9 +2,9 @@
 //! boxes, a held piece as a kinematic body that follows the tool.
 //!
 //! Settings (chosen so that a three-row wall of 0.2 m bricks settles to well under
-//! 1 mm, see tests/physics.rs): a 1/500 s step, contacts stiffened to a 200 Hz natural
+//! 1 mm, see the tests in sim/mod.rs): a 1/500 s step, contacts stiffened to a 200 Hz natural
 //! frequency (rapier's default is 30 Hz, which lets stacks sag by millimetres),
-//! 8 solver iterations, friction 0.7, no restitution.
+//! rapier's 4 solver iterations, friction 0.7, no restitution.
 
 use rapier3d_f64::prelude::{
     ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
@@ -16,7 +16,7 @@ use crate::geometry::{Transform, Vec3};
 /// Simulation step, seconds.
 pub const TIME_STEP_S: f64 = 1.0 / 500.0;
 const CONTACT_FREQUENCY_HZ: f64 = 200.0;
-const SOLVER_ITERATIONS: usize = 8;
+const SOLVER_ITERATIONS: usize = 4;
 const FRICTION: f64 = 0.7;
 
 /// Below these speeds (m/s, rad/s) a piece counts as at rest.
@@ -24,6 +24,8 @@ const REST_LINEAR_SPEED: f64 = 1e-3;
 const REST_ANGULAR_SPEED: f64 = 1e-2;
 /// Steps in a row at rest before the world counts as settled.
 const REST_STEPS: usize = 25;
+/// Steps in a row at rest (0.2 s) that end the stability run early.
+const EQUILIBRIUM_STEPS: usize = 100;
 
 /// The physics of one run.
 pub struct Physics {
@@ -111,10 +113,18 @@ impl Physics {
         max_steps as f64 * TIME_STEP_S
     }
 
-    /// Steps for `seconds` of simulated time, whatever happens.
+    /// Steps for up to `seconds` of simulated time, stopping early once every piece has
+    /// rested for [`EQUILIBRIUM_STEPS`]: a structure that is not in equilibrium picks up
+    /// speed far faster than that (a brick tipping over an edge turns faster than the
+    /// rest threshold within a few steps), so nothing would change afterwards.
     pub fn run_for(&mut self, seconds: f64) {
+        let mut at_rest = 0;
         for _ in 0..(seconds / TIME_STEP_S).ceil() as usize {
             self.world.step();
+            at_rest = if self.all_at_rest() { at_rest + 1 } else { 0 };
+            if at_rest >= EQUILIBRIUM_STEPS {
+                return;
+            }
         }
     }
 

@@ -1,0 +1,175 @@
+//! Task 1, the paper's 12-brick wall on an ABB IRB6700: the reference program meets
+//! every condition, and each kind of mistake shows up where a user would look for it.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use std::path::PathBuf;
+
+use mortar::run::{self, Program};
+use mortar::sandbox::Limits;
+use mortar::task::Task;
+use serde_json::Value;
+
+fn task() -> Task {
+    Task::load(&common::root().join("tasks/01-brick-wall.toml")).unwrap()
+}
+
+fn reference() -> String {
+    std::fs::read_to_string(common::root().join("tasks/01-brick-wall.py")).unwrap()
+}
+
+fn report_of(source: &str) -> Value {
+    let program = Program { path: PathBuf::from("wall.py"), source: source.to_owned() };
+    common::report_json(&run::run(common::sandbox(), task(), program, Limits::default()).unwrap())
+}
+
+/// The reference program with one piece of text replaced (which must be there).
+fn variant(from: &str, to: &str) -> String {
+    let source = reference();
+    assert!(source.contains(from), "the reference program has no {from:?}");
+    source.replace(from, to)
+}
+
+fn condition<'a>(report: &'a Value, id: &str) -> &'a Value {
+    report["conditions"].as_array().unwrap().iter().find(|c| c["id"] == id).unwrap()
+}
+
+fn unmet(report: &Value) -> Vec<String> {
+    let conditions = report["conditions"].as_array().unwrap();
+    conditions.iter().filter(|c| c["met"] == false).map(|c| c["id"].as_str().unwrap().to_owned()).collect()
+}
+
+#[test]
+fn the_reference_program_builds_the_wall_meeting_every_condition() {
+    let report = report_of(&reference());
+    assert_eq!(report["executable"], true);
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+    assert_eq!(common::errors(&report), vec![]);
+    // Minutes of work, as on the real arm (the paper measured 395 s with MoveIt).
+    let minutes = report["working_time_s"].as_f64().unwrap() / 60.0;
+    assert!((1.0..10.0).contains(&minutes), "{minutes} min");
+    // The settled wall is within a millimetre of the design, brick by brick.
+    let error = &report["position_error_mm"];
+    assert!(error["max"].as_f64().unwrap() < 1.0, "{error}");
+    assert!(report["energy_j"].as_f64().unwrap() > 500.0 * report["working_time_s"].as_f64().unwrap());
+    assert!(report["construction_efficiency"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn approaching_from_below_the_grasp_point_is_refused_as_a_wrong_parameter_with_its_line() {
+    let source = variant(
+        "    pick = get_pick_position(name)\n    move_to(above(pick, SAFE_DISTANCE))",
+        "    pick = get_pick_position(name)\n    move_to(above(pick, -SAFE_DISTANCE))",
+    );
+    let line = source.lines().position(|l| l.contains("-SAFE_DISTANCE")).unwrap() as u64 + 1;
+    let report = report_of(&source);
+    assert_eq!(report["executable"], false);
+    let errors = common::errors(&report);
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(line)));
+    assert!(errors[0].2.contains("collision") && errors[0].2.contains("brick_1"), "{}", errors[0].2);
+    // A protective stop: the refused motion did not move the robot.
+    let refused = report["trace"].as_array().unwrap().iter().find(|e| e["outcome"] == "refused").unwrap();
+    assert_eq!(refused["duration_s"], 0.0);
+    assert_eq!(condition(&report, "no-collision")["met"], false);
+}
+
+#[test]
+fn never_checking_the_gripper_fails_that_condition_as_a_wrong_action() {
+    let report = report_of(&variant("    check_gripper()\n", ""));
+    assert_eq!(report["executable"], true);
+    assert_eq!(unmet(&report), vec!["gripper-checked"]);
+    let errors = common::errors(&report);
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0].0, "wrong_action");
+    assert!(errors[0].2.contains("gripper-checked"), "{}", errors[0].2);
+}
+
+#[test]
+fn laying_the_top_row_first_fails_the_order_as_a_wrong_action() {
+    let report = report_of(&variant("for i in range(1, 13):", "for i in [9, 10, 11, 12, 5, 6, 7, 8, 1, 2, 3, 4]:"));
+    assert_eq!(condition(&report, "bottom-up")["met"], false);
+    let errors = common::errors(&report);
+    assert!(
+        errors.iter().any(|(category, _, message)| category == "wrong_action" && message.contains("bottom-up")),
+        "{errors:?}"
+    );
+    // With nothing under them, the top-row bricks fell.
+    assert_eq!(condition(&report, "bricks-at-targets")["met"], false);
+}
+
+/// The paper's second version (its Fig. 16): home and the gripper check out of the loop
+/// and a smaller safe distance, against the first. (At 0.2 m the straight transfer would
+/// clip the second row: the policy refuses that, see the next test.)
+#[test]
+fn the_optimised_program_is_faster_and_the_report_names_the_safety_condition_it_breaks() {
+    let optimised = variant("SAFE_DISTANCE = 0.3", "SAFE_DISTANCE = 0.25")
+        .replace("    go_home()\n    check_gripper()\n", "")
+        .replace("for i in range(1, 13):", "check_gripper()\nfor i in range(1, 13):");
+    let before = report_of(&reference());
+    let after = report_of(&optimised);
+    assert_eq!(after["executable"], true, "{:#}", after["errors"]);
+    let (t1, t2) = (before["working_time_s"].as_f64().unwrap(), after["working_time_s"].as_f64().unwrap());
+    assert!(t2 < t1 - 3.0, "optimised {t2} s against {t1} s");
+    assert_eq!(unmet(&after), vec!["safe-distance"]);
+    let detail = condition(&after, "safe-distance")["detail"].as_str().unwrap();
+    assert!(detail.contains("+0.250 m vertically") && detail.contains("not 0.3 m straight above"), "{detail}");
+    assert_eq!(common::errors(&after)[0].0, "wrong_parameter");
+}
+
+#[test]
+fn a_smaller_safe_distance_makes_the_transfer_clip_the_wall_and_the_policy_refuses_it() {
+    let source = variant("SAFE_DISTANCE = 0.3", "SAFE_DISTANCE = 0.2").replace("    go_home()\n", "");
+    let report = report_of(&source);
+    assert_eq!(report["executable"], false);
+    let errors = common::errors(&report);
+    assert_eq!(errors[0].0, "wrong_parameter");
+    assert!(errors[0].2.contains("the held brick_6 would hit brick_5"), "{}", errors[0].2);
+}
+
+#[test]
+fn a_brick_released_5_cm_above_its_place_falls_and_settles_there() {
+    let report = report_of(&variant("    move_to(place)\n", "    move_to(place if i != 1 else above(place, 0.05))\n"));
+    assert_eq!(report["executable"], true);
+    let release =
+        report["trace"].as_array().unwrap().iter().find(|e| e["effect"]["released"]["object"] == "brick_1").unwrap();
+    assert!((release["tool_after"][2].as_f64().unwrap() - 0.57).abs() < 1e-6);
+    // It dropped straight onto the assembly plane and rests within millimetres of its place.
+    assert_eq!(condition(&report, "bricks-at-targets")["met"], true);
+    assert_eq!(condition(&report, "stable")["met"], true);
+}
+
+#[test]
+fn a_brick_released_off_the_end_of_the_wall_falls_and_fails_the_target_condition() {
+    let report = report_of(&variant(
+        "    place = get_place_position(i, name)\n",
+        "    place = get_place_position(i, name)\n    if i == 8:\n        place[0] += 0.15\n",
+    ));
+    assert_eq!(report["executable"], true);
+    let detail = condition(&report, "bricks-at-targets")["detail"].as_str().unwrap();
+    assert!(detail.contains("brick_8 is"), "{detail}");
+    assert_eq!(condition(&report, "bricks-at-targets")["met"], false);
+}
+
+#[test]
+fn the_wall_report_is_the_same_every_time() {
+    let first = common::without_timing(report_of(&reference()));
+    let second = common::without_timing(report_of(&reference()));
+    assert_eq!(serde_json::to_string(&first).unwrap(), serde_json::to_string(&second).unwrap());
+}
+
+#[test]
+fn a_bad_robot_file_names_the_file_and_field() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad-robot");
+    std::fs::create_dir_all(&dir).unwrap();
+    let robot = std::fs::read_to_string(common::root().join("robots/abb-irb6700-235-265.toml")).unwrap();
+    std::fs::write(dir.join("robot.toml"), robot.replace("max_deg = 85.0", "max_deg = -85.0")).unwrap();
+    let task_text = std::fs::read_to_string(common::root().join("tasks/01-brick-wall.toml"))
+        .unwrap()
+        .replace("../robots/abb-irb6700-235-265.toml", "robot.toml");
+    std::fs::write(dir.join("task.toml"), task_text).unwrap();
+    let error = Task::load(&dir.join("task.toml")).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(error.contains("robot.toml: field `joints[1].min_deg` must be finite and below max_deg"), "{error}");
+}
