@@ -160,16 +160,53 @@ fn the_wall_report_is_the_same_every_time() {
     assert_eq!(serde_json::to_string(&first).unwrap(), serde_json::to_string(&second).unwrap());
 }
 
-#[test]
-fn a_bad_robot_file_names_the_file_and_field() {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad-robot");
+/// Loads task 1 with its robot file and URDF passed through `edit_robot` and `edit_urdf`.
+fn load_with_robot(name: &str, edit_robot: impl Fn(String) -> String, edit_urdf: impl Fn(String) -> String) -> String {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad-robot").join(name);
     std::fs::create_dir_all(&dir).unwrap();
-    let robot = std::fs::read_to_string(common::root().join("robots/abb-irb6700-235-265.toml")).unwrap();
-    std::fs::write(dir.join("robot.toml"), robot.replace("max_deg = 85.0", "max_deg = -85.0")).unwrap();
+    let robots = common::root().join("robots");
+    let robot = std::fs::read_to_string(robots.join("abb-irb6700-235-265.toml")).unwrap();
+    std::fs::write(dir.join("robot.toml"), edit_robot(robot)).unwrap();
+    let urdf = std::fs::read_to_string(robots.join("abb-irb6700-235-265.urdf")).unwrap();
+    std::fs::write(dir.join("abb-irb6700-235-265.urdf"), edit_urdf(urdf)).unwrap();
     let task_text = std::fs::read_to_string(common::root().join("tasks/01-brick-wall.toml"))
         .unwrap()
         .replace("../robots/abb-irb6700-235-265.toml", "robot.toml");
     std::fs::write(dir.join("task.toml"), task_text).unwrap();
-    let error = Task::load(&dir.join("task.toml")).err().map(|e| e.to_string()).unwrap_or_default();
-    assert!(error.contains("robot.toml: field `joints[1].min_deg` must be finite and below max_deg"), "{error}");
+    Task::load(&dir.join("task.toml")).err().map(|e| e.to_string()).unwrap_or_default()
+}
+
+#[test]
+fn a_bad_robot_file_names_the_file_and_field() {
+    let error = load_with_robot("scaling", |r| r.replace("speed_scaling = 0.5", "speed_scaling = 1.5"), |u| u);
+    assert!(error.contains("robot.toml: field `motion.speed_scaling` is a fraction and must be at most 1"), "{error}");
+    let error = load_with_robot("typo", |r| r.replace("payload_kg", "payload"), |u| u);
+    assert!(error.contains("robot.toml: TOML parse error at line") && error.contains("payload"), "{error}");
+}
+
+#[test]
+fn a_bad_urdf_names_the_file_and_joint() {
+    let error = load_with_robot(
+        "limits",
+        |r| r,
+        |u| {
+            u.replace(
+                r#"lower="-1.1344640137963142" upper="1.4835298641951802""#,
+                r#"lower="1.5" upper="1.4835298641951802""#,
+            )
+        },
+    );
+    assert!(error.contains("abb-irb6700-235-265.urdf: field `joint `joint_2` limit` needs lower < upper"), "{error}");
+    let error = load_with_robot("xml", |r| r, |u| u.replace("</robot>", ""));
+    assert!(error.contains("abb-irb6700-235-265.urdf: field `xml`"), "{error}");
+}
+
+#[test]
+fn opw_parameters_that_disagree_with_the_urdf_are_refused() {
+    let error = load_with_robot("mismatch", |r| r.replace("c2 = 1.135", "c2 = 1.2"), |u| u);
+    assert!(
+        error.contains("robot.toml: field `kinematics` the OPW parameters do not describe the URDF's chain"),
+        "{error}"
+    );
+    assert!(error.contains("65.0 mm"), "{error}");
 }

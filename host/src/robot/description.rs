@@ -7,6 +7,7 @@ use serde::Deserialize;
 
 use crate::load::{self, LoadError};
 use crate::robot::kinematics::OpwParameters;
+use crate::robot::urdf::UrdfChain;
 
 /// The three robot types of the task set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
@@ -36,12 +37,24 @@ pub enum EffectorKind {
     Suction,
 }
 
-/// A robot file.
+/// A robot file as written: the URDF it names holds the chain and the joint limits.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+struct RobotFile {
+    robot: RobotSection,
+    kinematics: OpwParameters,
+    links: LinkSection,
+    motion: MotionSection,
+    tool: ToolSection,
+    energy: EnergySection,
+}
+
+/// A robot: the robot file with the chain and joint limits of its URDF.
+#[derive(Clone, Debug)]
 pub struct RobotDescription {
     pub robot: RobotSection,
     pub kinematics: OpwParameters,
+    pub chain: UrdfChain,
     pub joints: Vec<JointLimits>,
     pub links: LinkSection,
     pub motion: MotionSection,
@@ -55,6 +68,10 @@ pub struct RobotSection {
     pub name: String,
     #[serde(rename = "type")]
     pub robot_type: RobotType,
+    /// The URDF with the kinematic chain and the joint limits, relative to this file.
+    pub urdf: String,
+    /// The URDF link at the flange (Z out of the tool mounting face).
+    pub flange_link: String,
     /// Base position in the world frame, metres (the base is not rotated).
     pub base: [f64; 3],
     /// Home joint values, degrees.
@@ -65,9 +82,8 @@ pub struct RobotSection {
     pub volume_m3: f64,
 }
 
-/// Limits of one joint.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Limits of one joint: position and speed from the URDF, acceleration from the robot file.
+#[derive(Clone, Debug)]
 pub struct JointLimits {
     pub name: String,
     pub min_deg: f64,
@@ -94,6 +110,8 @@ pub struct LinkSection {
 pub struct MotionSection {
     /// Fraction of each joint's maximum speed and acceleration used (like MoveIt's scaling).
     pub speed_scaling: f64,
+    /// Each joint's largest acceleration, degrees/s² (URDF does not hold it).
+    pub joint_accel_deg_s2: [f64; 6],
     /// Tool speed of straight-line moves, m/s.
     pub linear_speed_m_s: f64,
     /// Tool acceleration of straight-line moves, m/s².
@@ -139,26 +157,59 @@ pub struct EnergySection {
 impl RobotDescription {
     /// Loads and validates a robot file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
-        let description: RobotDescription = load::toml_file(path)?;
-        description.validate().map_err(|(field, problem)| LoadError::Invalid {
-            path: path.to_path_buf(),
-            field,
-            problem,
-        })?;
+        let file: RobotFile = load::toml_file(path)?;
+        let urdf_path = path.parent().unwrap_or(Path::new(".")).join(&file.robot.urdf);
+        let chain = UrdfChain::load(&urdf_path, &file.robot.flange_link)?;
+        let invalid =
+            |(field, problem): (String, String)| LoadError::Invalid { path: path.to_path_buf(), field, problem };
+        let joints = joint_limits(&chain, &file.motion.joint_accel_deg_s2)
+            .map_err(|(field, problem)| LoadError::Invalid { path: urdf_path.clone(), field, problem })?;
+        let description = RobotDescription {
+            robot: file.robot,
+            kinematics: file.kinematics,
+            chain,
+            joints,
+            links: file.links,
+            motion: file.motion,
+            tool: file.tool,
+            energy: file.energy,
+        };
+        description.validate().map_err(invalid)?;
+        description.check_kinematics_match_the_chain().map_err(invalid)?;
         Ok(description)
     }
 
-    fn validate(&self) -> Result<(), (String, String)> {
-        if self.joints.len() != 6 {
-            return Err(("joints".into(), format!("must list 6 joints, lists {}", self.joints.len())));
-        }
-        for (i, joint) in self.joints.iter().enumerate() {
-            let field = |name: &str| format!("joints[{i}].{name}");
-            if !(joint.min_deg.is_finite() && joint.max_deg.is_finite() && joint.min_deg < joint.max_deg) {
-                return Err((field("min_deg"), "must be finite and below max_deg".into()));
+    /// The OPW parameters must describe the same arm as the URDF chain: their flange
+    /// poses are compared over a spread of joint values.
+    fn check_kinematics_match_the_chain(&self) -> Result<(), (String, String)> {
+        const SAMPLES: [[f64; 6]; 4] = [
+            [0.0; 6],
+            [0.4, -0.3, 0.5, 1.0, -0.8, 2.0],
+            [-1.2, 0.6, -1.1, -2.5, 1.3, -0.7],
+            [2.0, 0.2, 0.9, 0.3, 0.4, 5.0],
+        ];
+        for q in SAMPLES {
+            let opw = self.kinematics.forward(&q);
+            let urdf = self.chain.forward(&q);
+            let apart = (opw.translation - urdf.translation).length();
+            let turned = opw.rotation.angle_between(urdf.rotation);
+            if apart > 1e-6 || turned > 1e-4 {
+                return Err((
+                    "kinematics".into(),
+                    format!(
+                        "the OPW parameters do not describe the URDF's chain: at joints {q:?} rad their flanges are {:.1} mm and {:.2}° apart",
+                        apart * 1000.0,
+                        turned.to_degrees()
+                    ),
+                ));
             }
-            positive(&field("max_speed_deg_s"), joint.max_speed_deg_s)?;
-            positive(&field("max_accel_deg_s2"), joint.max_accel_deg_s2)?;
+        }
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
+        for (i, joint) in self.joints.iter().enumerate() {
+            positive(&format!("motion.joint_accel_deg_s2[{i}]"), joint.max_accel_deg_s2)?;
             let home = self.robot.home_joints_deg[i];
             if !(joint.min_deg..=joint.max_deg).contains(&home) {
                 return Err((format!("robot.home_joints_deg[{i}]"), format!("{home}° is outside the joint's limits")));
@@ -179,8 +230,13 @@ impl RobotDescription {
         ] {
             positive(field, value)?;
         }
-        if self.motion.speed_scaling > 1.0 || self.energy.drive_efficiency > 1.0 {
-            return Err(("motion.speed_scaling / energy.drive_efficiency".into(), "must be at most 1".into()));
+        for (field, value) in [
+            ("motion.speed_scaling", self.motion.speed_scaling),
+            ("energy.drive_efficiency", self.energy.drive_efficiency),
+        ] {
+            if value > 1.0 {
+                return Err((field.into(), format!("is a fraction and must be at most 1, got {value}")));
+            }
         }
         let non_negative = [
             ("tool.actuation_time_s", self.tool.actuation_time_s),
@@ -208,4 +264,30 @@ fn positive(field: &str, value: f64) -> Result<(), (String, String)> {
     } else {
         Err((field.to_owned(), format!("must be a positive number, got {value}")))
     }
+}
+
+/// The six revolute joints' limits from the URDF chain, with the robot file's accelerations.
+fn joint_limits(chain: &UrdfChain, accelerations: &[f64; 6]) -> Result<Vec<JointLimits>, (String, String)> {
+    let joints: Vec<JointLimits> = chain
+        .revolute()
+        .zip(accelerations)
+        .filter_map(|(joint, accel)| {
+            let (lower, upper, velocity) = joint.limits?;
+            Some(JointLimits {
+                name: joint.name.replace('_', " "),
+                min_deg: lower.to_degrees(),
+                max_deg: upper.to_degrees(),
+                max_speed_deg_s: velocity.to_degrees(),
+                max_accel_deg_s2: *accel,
+            })
+        })
+        .collect();
+    let revolute = chain.revolute().count();
+    if revolute != 6 || joints.len() != 6 {
+        return Err((
+            "joint".into(),
+            format!("a six-axis arm needs 6 revolute joints to the flange, the chain has {revolute}"),
+        ));
+    }
+    Ok(joints)
 }

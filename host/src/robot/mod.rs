@@ -5,6 +5,7 @@ mod description;
 pub mod energy;
 pub mod kinematics;
 pub mod motion;
+pub mod urdf;
 
 pub use description::{EffectorKind, JointLimits, RobotDescription, RobotType};
 
@@ -188,7 +189,7 @@ impl Robot {
         self.violating_joint(q).map(|(i, degrees)| {
             let limits = &self.description.joints[i];
             format!(
-                "{} would be at {degrees:.1}°, its range is {}° to {}°",
+                "{} would be at {degrees:.1}°, its range is {:.1}° to {:.1}°",
                 limits.name, limits.min_deg, limits.max_deg
             )
         })
@@ -325,7 +326,11 @@ mod tests {
         target[1] = 90f64.to_radians();
         let error = robot.plan_joints(target).expect_err("joint 2 stops at 85°");
         assert_eq!(error.kind, ActionErrorKind::LimitExceeded);
-        assert!(error.message.starts_with("joint 2 would be at 90.0°, its range is -65° to 85°"), "{}", error.message);
+        assert!(
+            error.message.starts_with("joint 2 would be at 90.0°, its range is -65.0° to 85.0°"),
+            "{}",
+            error.message
+        );
     }
 
     #[test]
