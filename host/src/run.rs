@@ -6,7 +6,7 @@ use std::time::Instant;
 use crate::api::ApiHost;
 use crate::cell::Cell;
 use crate::load::{self, LoadError};
-use crate::metrics::{Report, RunFacts, Timing, build_report};
+use crate::metrics::{Report, RunFacts, Timing, Usage, build_report};
 use crate::sandbox::{Limits, RunOutcome, Sandbox, SandboxError};
 use crate::task::Task;
 
@@ -63,11 +63,13 @@ impl Run {
             program: self.program.filename(),
             cell: &api.cell,
             ended: &self.outcome.ended,
-            fuel_consumed: self.outcome.fuel_consumed,
-            host_calls: api.host_calls(),
-            limits: &self.limits,
-            output: &api.output.text,
-            output_dropped_bytes: api.output.dropped_bytes,
+            usage: Usage {
+                fuel_consumed: self.outcome.fuel_consumed,
+                host_calls: api.host_calls(),
+                limits: &self.limits,
+                output: &api.output.text,
+                output_dropped_bytes: api.output.dropped_bytes,
+            },
             timing: Timing { sandbox: self.outcome.timing.clone(), total_ms: self.total_ms },
         })
     }

@@ -40,15 +40,15 @@ pub fn render(report: &Report<'_>, report_file: Option<&Path>) -> String {
         "working time: {:.1} s simulated · {} actions · {} fuel",
         report.working_time_s,
         report.trace.len(),
-        report.fuel_consumed
+        report.usage.fuel_consumed
     );
-    if !report.output.is_empty() {
+    if !report.usage.output.is_empty() {
         let _ = writeln!(out, "output:");
-        for line in report.output.lines() {
+        for line in report.usage.output.lines() {
             let _ = writeln!(out, "  | {line}");
         }
-        if report.output_dropped_bytes > 0 {
-            let _ = writeln!(out, "  | … {} more bytes not kept", report.output_dropped_bytes);
+        if report.usage.output_dropped_bytes > 0 {
+            let _ = writeln!(out, "  | … {} more bytes not kept", report.usage.output_dropped_bytes);
         }
     }
     if let Some(path) = report_file {

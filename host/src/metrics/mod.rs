@@ -79,12 +79,19 @@ pub struct Report<'a> {
     pub energy_j: f64,
     pub construction_efficiency: f64,
     pub position_error_mm: Option<performance::PositionError>,
+    #[serde(flatten)]
+    pub usage: Usage<'a>,
+    pub timing: Timing,
+}
+
+/// What the run used and was allowed, and what it printed.
+#[derive(Serialize)]
+pub struct Usage<'a> {
     pub fuel_consumed: u64,
     pub host_calls: u64,
     pub limits: &'a Limits,
     pub output: &'a str,
     pub output_dropped_bytes: u64,
-    pub timing: Timing,
 }
 
 impl Report<'_> {
@@ -100,11 +107,7 @@ pub struct RunFacts<'a> {
     pub program: String,
     pub cell: &'a Cell,
     pub ended: &'a Ended,
-    pub fuel_consumed: u64,
-    pub host_calls: u64,
-    pub limits: &'a Limits,
-    pub output: &'a str,
-    pub output_dropped_bytes: u64,
+    pub usage: Usage<'a>,
     pub timing: Timing,
 }
 
@@ -152,11 +155,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
         energy_j: performance::energy_j(cell),
         construction_efficiency: performance::construction_efficiency(task, cell),
         position_error_mm: performance::position_error_mm(task, cell),
-        fuel_consumed: facts.fuel_consumed,
-        host_calls: facts.host_calls,
-        limits: facts.limits,
-        output: facts.output,
-        output_dropped_bytes: facts.output_dropped_bytes,
+        usage: facts.usage,
         timing: facts.timing,
     }
 }
