@@ -54,14 +54,6 @@ impl Pose {
         Position::new(self.x, self.y, self.z)
     }
 
-    /// The largest difference of the three angles to `other`, each wrapped to [-π, π].
-    pub fn max_angle_difference(&self, other: &Pose) -> f64 {
-        [self.yaw - other.yaw, self.pitch - other.pitch, self.roll - other.roll]
-            .into_iter()
-            .map(|d| wrap_angle(d).abs())
-            .fold(0.0, f64::max)
-    }
-
     /// This pose moved by `dz` metres along the world Z axis.
     pub fn raised(&self, dz: f64) -> Pose {
         Pose { z: self.z + dz, ..*self }

@@ -95,6 +95,11 @@ pub struct Sandbox {
 }
 
 impl Sandbox {
+    /// The default cache location (see [`cache::ComponentCache::default_directory`]).
+    pub fn default_cache_dir() -> Option<PathBuf> {
+        cache::ComponentCache::default_directory()
+    }
+
     /// Sets up the engine. `cache_dir` holds precompiled components (none: memory only).
     pub fn new(cache_dir: Option<PathBuf>) -> Result<Self, SandboxError> {
         let mut config = Config::new();
@@ -220,13 +225,6 @@ fn start_epoch_ticker(engine: &Engine) {
 
 fn elapsed_ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1000.0
-}
-
-impl Sandbox {
-    /// The default cache location (see [`cache::ComponentCache::default_directory`]).
-    pub fn default_cache_dir() -> Option<PathBuf> {
-        cache::ComponentCache::default_directory()
-    }
 }
 
 /// Size of the embedded Python interpreter component, bytes.

@@ -74,3 +74,49 @@ pub fn classify(error: &wasmtime::Error, limits: &Limits, memory_refused_at: Opt
 fn report(kind: TrapKind, message: String) -> TrapReport {
     TrapReport { kind, message }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasmtime::{Config, Engine, Instance, Module, Store};
+
+    /// Runs the export `run` of a core module under the sandbox's engine settings.
+    fn trap_of(wat: &str, fuel: u64) -> wasmtime::Error {
+        let mut config = Config::new();
+        config.consume_fuel(true).max_wasm_stack(crate::sandbox::limits::WASM_STACK_BYTES);
+        let engine = Engine::new(&config).expect("engine");
+        let module = Module::new(&engine, wat::parse_str(wat).expect("wat")).expect("module");
+        let mut store = Store::new(&engine, ());
+        store.set_fuel(fuel).expect("fuel");
+        let instance = Instance::new(&mut store, &module, &[]).expect("instance");
+        let run = instance.get_typed_func::<(), ()>(&mut store, "run").expect("run");
+        run.call(&mut store, ()).expect_err("traps")
+    }
+
+    #[test]
+    fn endless_recursion_is_a_stack_overflow() {
+        let error = trap_of(r#"(module (func $run (export "run") call $run))"#, u64::MAX);
+        let report = classify(&error, &Limits::default(), None);
+        assert_eq!(report.kind, TrapKind::StackOverflow);
+        assert!(report.message.contains("overflowed"), "{}", report.message);
+    }
+
+    #[test]
+    fn an_endless_loop_is_out_of_fuel() {
+        let error = trap_of(r#"(module (func (export "run") (loop br 0)))"#, 1_000_000);
+        assert_eq!(classify(&error, &Limits::default(), None).kind, TrapKind::OutOfFuel);
+    }
+
+    #[test]
+    fn an_abort_after_a_refused_growth_is_out_of_memory_and_otherwise_a_guest_panic() {
+        let error = trap_of(r#"(module (func (export "run") unreachable))"#, u64::MAX);
+        assert_eq!(classify(&error, &Limits::default(), None).kind, TrapKind::GuestPanic);
+        let report = classify(&error, &Limits::default(), Some(300 << 20));
+        assert_eq!(report.kind, TrapKind::OutOfMemory);
+        assert!(
+            report.message.contains("the limit is 256 MiB and a growth to 300.0 MiB was refused"),
+            "{}",
+            report.message
+        );
+    }
+}
