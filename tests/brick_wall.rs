@@ -130,6 +130,20 @@ fn a_smaller_safe_distance_makes_the_transfer_clip_the_wall_and_the_policy_refus
 }
 
 #[test]
+fn a_motion_out_of_the_workspace_is_refused_before_it_starts() {
+    let report = report_of("move_to([1.2, -1.6, 1.0, 0, 0, 0])\n");
+    let errors = common::errors(&report);
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(1)));
+    assert!(
+        errors[0].2.contains("the tool would leave the workspace") && errors[0].2.contains("Y = -1.505 m"),
+        "{}",
+        errors[0].2
+    );
+    assert_eq!(report["trace"][0]["error"]["kind"], "limit_exceeded");
+}
+
+#[test]
 fn a_brick_released_5_cm_above_its_place_falls_and_settles_there() {
     let report = report_of(&variant("    move_to(place)\n", "    move_to(place if i != 1 else above(place, 0.05))\n"));
     assert_eq!(report["executable"], true);

@@ -77,6 +77,8 @@ pub struct World {
     pub pieces: Vec<Piece>,
     pub areas: Vec<AreaState>,
     pub fixtures: Vec<Fixture>,
+    /// The box the tool must stay in, if the task sets one.
+    pub workspace: Option<crate::task::Workspace>,
     held: Option<Held>,
     physics: Physics,
 }
@@ -136,7 +138,7 @@ impl World {
                 center: Position::new(area.center[0], area.center[1], area.center[2]),
             })
             .collect();
-        let mut world = Self { pieces, areas, fixtures, held: None, physics };
+        let mut world = Self { pieces, areas, fixtures, workspace: task.workspace, held: None, physics };
         world.settle();
         world
     }

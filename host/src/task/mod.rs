@@ -5,7 +5,7 @@ mod conditions;
 mod schema;
 
 pub use conditions::{ConditionCheck, ConditionOutcome, evaluate};
-pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, Target, TaskFile};
+pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, Target, TaskFile, Workspace};
 
 use std::path::{Path, PathBuf};
 

@@ -25,6 +25,8 @@ pub struct TaskFile {
     pub areas: Vec<Area>,
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// The box the tool centre point must stay in; unbounded (but for the floor) if absent.
+    pub workspace: Option<Workspace>,
     pub materials: Vec<Material>,
     pub objects: Vec<ObjectSpec>,
     pub targets: Vec<Target>,
@@ -47,6 +49,16 @@ pub struct Area {
 
 fn yes() -> bool {
     true
+}
+
+/// The allowed space of the tool, as the cell's safety fence or a controller's zone.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Workspace {
+    /// Lowest X, Y, Z, metres.
+    pub min: [f64; 3],
+    /// Highest X, Y, Z, metres.
+    pub max: [f64; 3],
 }
 
 /// A fixed box the robot must not touch.
@@ -144,6 +156,13 @@ impl TaskFile {
             positive(&format!("areas[{i}].size"), &area.size)?;
             if area.table && area.center[2] <= 0.0 {
                 return Err((format!("areas[{i}].center"), "a table's surface must be above the floor (Z > 0)".into()));
+            }
+        }
+        if let Some(workspace) = &self.workspace {
+            finite("workspace.min", &workspace.min)?;
+            finite("workspace.max", &workspace.max)?;
+            if (0..3).any(|k| workspace.min[k] >= workspace.max[k]) {
+                return Err(("workspace".into(), "min must be below max on every axis".into()));
             }
         }
         for (i, obstacle) in self.obstacles.iter().enumerate() {
