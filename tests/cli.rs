@@ -160,3 +160,20 @@ fn two_runs_write_byte_identical_reports_apart_from_timing() {
     }
     assert_eq!(reports[0], reports[1]);
 }
+
+#[test]
+fn a_second_run_loads_the_compiled_interpreter_from_the_disk_cache() {
+    let cache = scratch("fresh-cache");
+    let sources: Vec<String> = (0..2)
+        .map(|_| {
+            let output = Command::new(env!("CARGO_BIN_EXE_mortar"))
+                .args(["run", &smoke_task(), "--json", "--cache-dir", &cache.display().to_string()])
+                .output()
+                .expect("mortar starts");
+            assert_eq!(output.status.code(), Some(0));
+            let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+            report["timing"]["component_source"].as_str().unwrap().to_owned()
+        })
+        .collect();
+    assert_eq!(sources, ["compiled", "disk"]);
+}
