@@ -177,3 +177,36 @@ fn a_second_run_loads_the_compiled_interpreter_from_the_disk_cache() {
         .collect();
     assert_eq!(sources, ["compiled", "disk"]);
 }
+
+#[test]
+fn tasks_lists_every_task_with_its_robot_and_condition_count() {
+    let output = mortar(&["tasks", &common::root().join("tasks").display().to_string()]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = stdout(&output);
+    let wall = text.lines().find(|l| l.starts_with("01-brick-wall")).expect("task 1 is listed");
+    assert!(wall.contains("abb-irb6700-235-2.65") && wall.contains("fixed arm"), "{wall}");
+    assert_eq!(wall.split_whitespace().nth(4), Some("6"), "{wall}");
+}
+
+#[test]
+fn check_passes_the_shipped_tasks_and_explains_what_is_wrong_with_a_broken_one() {
+    for task in ["00-pick-and-place.toml", "01-brick-wall.toml"] {
+        let output = mortar(&["check", &common::root().join("tasks").join(task).display().to_string()]);
+        assert_eq!(output.status.code(), Some(0), "{task}: {}", stdout(&output));
+    }
+    let dir = scratch("check");
+    let text = std::fs::read_to_string(common::root().join("tasks/01-brick-wall.toml"))
+        .unwrap()
+        .replace(
+            "../robots/abb-irb6700-235-265.toml",
+            &common::root().join("robots/abb-irb6700-235-265.toml").display().to_string(),
+        )
+        .replace("pose = [1.9, 0.9, 0.92, 0.0, 0.0, 0.0]", "pose = [3.9, 0.9, 0.92, 0.0, 0.0, 0.0]")
+        .replace("pose = [2.05, -0.95, 0.52, 0.0, 0.0, 0.0]", "pose = [2.05, -0.95, 0.62, 0.0, 0.0, 0.0]");
+    let output = mortar(&["check", &write(&dir, "task.toml", &text)]);
+    assert_eq!(output.status.code(), Some(1), "{}", stdout(&output));
+    let report = stdout(&output);
+    assert!(report.contains("2 problems"), "{report}");
+    assert!(report.contains("target 12 (brick_12): cannot be placed"), "{report}");
+    assert!(report.contains("object brick_12: does not rest where the file puts it"), "{report}");
+}

@@ -3,6 +3,7 @@
 
 mod bench;
 mod summary;
+mod tasks;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,6 +30,10 @@ struct Cli {
 enum Command {
     /// Run a program on a task in the sandbox and report what it did.
     Run(RunArgs),
+    /// List the task files of a folder with their robot and condition count.
+    Tasks(tasks::TasksArgs),
+    /// Check that a task file can be solved: reach, effectors, resting pieces.
+    Check(tasks::CheckArgs),
     /// Measure cold start, warm instantiation, a host call and a 100-action program.
     Bench(bench::BenchArgs),
 }
@@ -82,6 +87,8 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => run_command(&args),
+        Command::Tasks(args) => tasks::list(&args),
+        Command::Check(args) => tasks::check(&args),
         Command::Bench(args) => bench::run(&args),
     }
 }

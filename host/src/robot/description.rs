@@ -19,13 +19,18 @@ pub enum RobotType {
 }
 
 impl RobotType {
-    /// How the type is named in messages.
-    pub fn describe(self) -> &'static str {
+    /// The type's name, as in tables.
+    pub fn label(self) -> &'static str {
         match self {
-            RobotType::FixedArm => "a fixed arm",
-            RobotType::MobileManipulator => "a mobile manipulator",
-            RobotType::Uav => "a UAV",
+            RobotType::FixedArm => "fixed arm",
+            RobotType::MobileManipulator => "mobile manipulator",
+            RobotType::Uav => "UAV",
         }
+    }
+
+    /// The type as messages name it: "a fixed arm".
+    pub fn describe(self) -> String {
+        format!("a {}", self.label())
     }
 }
 

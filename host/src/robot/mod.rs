@@ -257,8 +257,13 @@ impl Robot {
 
     /// Plans a joint-interpolated motion that ends with the tool at `target`.
     pub fn plan_joints_to(&self, target: &Pose) -> Result<Plan, ActionError> {
-        let joints = self.solve(&Self::tool_target(target), &self.joints)?;
-        self.plan_joints(joints)
+        self.plan_joints(self.joints_for(target)?)
+    }
+
+    /// The joints (within limits, nearest the current ones) that put the tool at grasp
+    /// pose `target`.
+    pub fn joints_for(&self, target: &Pose) -> Result<Joints, ActionError> {
+        self.solve(&Self::tool_target(target), &self.joints)
     }
 
     /// The time each joint needs to travel its share of the path at its scaled speed and

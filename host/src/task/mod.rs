@@ -1,6 +1,7 @@
 //! Task files (tasks/*.toml): the scene, the materials, the target structure, the
 //! prompt texts and the conditions, all as data.
 
+pub mod check;
 mod conditions;
 mod schema;
 

@@ -1,0 +1,78 @@
+//! `mortar check`: what a task file needs beyond parsing to be solvable: every piece
+//! and every target within the robot's reach from above, the right effector for each
+//! material, pieces that rest on a table inside their area, and no two pieces in the
+//! same place.
+
+use crate::geometry::Pose;
+use crate::robot::Robot;
+use crate::sim::World;
+use crate::task::Task;
+
+/// Height above a grasp pose the tool must also reach (the usual safe distance), metres.
+const APPROACH_HEIGHT_M: f64 = 0.3;
+/// How far a piece may float above or sink into its support and still rest on it, metres.
+const REST_TOLERANCE_M: f64 = 0.002;
+
+/// One problem of a task, naming the piece, target or material.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Finding {
+    pub subject: String,
+    pub problem: String,
+}
+
+/// Every problem found in `task`; none means the task can be solved as far as a static
+/// check can tell.
+pub fn check(task: &Task) -> Vec<Finding> {
+    let robot = Robot::new(task.robot.clone());
+    let world = World::from_task(&task.file);
+    let mut findings = Vec::new();
+    let mut add = |subject: String, problem: String| findings.push(Finding { subject, problem });
+
+    for material in &task.file.materials {
+        if material.held_by != robot.effector() {
+            add(
+                format!("material {}", material.kind),
+                format!("is held by a {:?} but {} carries a {:?}", material.held_by, robot.name(), robot.effector()),
+            );
+        }
+    }
+    for (index, object) in task.file.objects.iter().enumerate() {
+        let grasp = world.grasp_pose(index);
+        if let Some(problem) = unreachable(&robot, &grasp) {
+            add(format!("object {}", object.name), format!("cannot be picked where it lies: {problem}"));
+        }
+        let original = Pose::from_array(object.pose);
+        if world.pieces[index].pose.position().distance(&original.position()) > REST_TOLERANCE_M {
+            add(
+                format!("object {}", object.name),
+                "does not rest where the file puts it: it falls or slides when the scene settles".into(),
+            );
+        }
+    }
+    for target in &task.file.targets {
+        let Some(index) = task.file.objects.iter().position(|o| o.name == target.object) else { continue };
+        let piece = &world.pieces[index];
+        let goal = Pose::from_array(target.pose);
+        let offset = piece.grasp_offset();
+        let place = Pose { z: goal.z + offset.z, ..goal };
+        if let Some(problem) = unreachable(&robot, &place) {
+            add(format!("target {} ({})", target.order, target.object), format!("cannot be placed: {problem}"));
+        }
+    }
+    for (i, a) in world.pieces.iter().enumerate() {
+        for b in &world.pieces[i + 1..] {
+            let apart = a.pose.position().distance(&b.pose.position());
+            if apart < 0.5 * a.size[0].min(b.size[0]) {
+                add(format!("objects {} and {}", a.name, b.name), format!("overlap in storage ({apart:.3} m apart)"));
+            }
+        }
+    }
+    findings
+}
+
+/// Why the tool cannot reach `pose` and the point straight above it, if it cannot.
+fn unreachable(robot: &Robot, pose: &Pose) -> Option<String> {
+    [(*pose, ""), (pose.raised(APPROACH_HEIGHT_M), " (0.3 m above it)")]
+        .into_iter()
+        .find_map(|(point, where_)| robot.joints_for(&point).err().map(|e| format!("{}{where_}", e.message)))
+}
