@@ -181,6 +181,8 @@ fn load_with_robot(name: &str, edit_robot: impl Fn(String) -> String, edit_urdf:
     let robots = common::root().join("robots");
     let robot = std::fs::read_to_string(robots.join("abb-irb6700-235-265.toml")).unwrap();
     std::fs::write(dir.join("robot.toml"), edit_robot(robot)).unwrap();
+    std::fs::create_dir_all(dir.join("tools")).unwrap();
+    std::fs::copy(robots.join("tools/parallel-gripper.toml"), dir.join("tools/parallel-gripper.toml")).unwrap();
     let urdf = std::fs::read_to_string(robots.join("abb-irb6700-235-265.urdf")).unwrap();
     std::fs::write(dir.join("abb-irb6700-235-265.urdf"), edit_urdf(urdf)).unwrap();
     let task_text = std::fs::read_to_string(common::root().join("tasks/01-brick-wall.toml"))

@@ -50,7 +50,6 @@ struct RobotFile {
     kinematics: OpwParameters,
     links: LinkSection,
     motion: MotionSection,
-    tool: ToolSection,
     energy: EnergySection,
 }
 
@@ -77,6 +76,8 @@ pub struct RobotSection {
     pub urdf: String,
     /// The URDF link at the flange (Z out of the tool mounting face).
     pub flange_link: String,
+    /// The tool file fitted by default, relative to this file.
+    pub tool: String,
     /// Base position in the world frame, metres (the base is not rotated).
     pub base: [f64; 3],
     /// Home joint values, degrees.
@@ -127,7 +128,8 @@ pub struct MotionSection {
     pub check_step_m: f64,
 }
 
-/// The tool on the flange.
+/// The tool on the flange: a file of its own in robots/tools/, so that one arm can carry
+/// a gripper in one task and a suction cup in another.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ToolSection {
@@ -148,6 +150,36 @@ pub struct ToolSection {
     pub mass_kg: f64,
 }
 
+impl ToolSection {
+    /// Loads and checks a tool file.
+    pub fn load(path: &Path) -> Result<Self, LoadError> {
+        let tool: ToolSection = load::toml_file(path)?;
+        tool.validate()
+            .map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
+        Ok(tool)
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
+        for (field, value) in [
+            ("length_m", self.length_m),
+            ("grasp_tolerance_m", self.grasp_tolerance_m),
+            ("grasp_angle_tolerance_deg", self.grasp_angle_tolerance_deg),
+        ] {
+            positive(field, value)?;
+        }
+        for (field, value) in [
+            ("actuation_time_s", self.actuation_time_s),
+            ("opening_width_m", self.opening_width_m),
+            ("finger_length_m", self.finger_length_m),
+            ("finger_thickness_m", self.finger_thickness_m),
+            ("mass_kg", self.mass_kg),
+        ] {
+            non_negative(field, value)?;
+        }
+        Ok(())
+    }
+}
+
 /// The documented energy model: idle power plus gravity-load mechanical work through
 /// the drives' efficiency (see [`crate::metrics::energy`]).
 #[derive(Clone, Debug, Deserialize)]
@@ -165,6 +197,7 @@ impl RobotDescription {
         let file: RobotFile = load::toml_file(path)?;
         let urdf_path = path.parent().unwrap_or(Path::new(".")).join(&file.robot.urdf);
         let chain = UrdfChain::load(&urdf_path, &file.robot.flange_link)?;
+        let tool = ToolSection::load(&path.parent().unwrap_or(Path::new(".")).join(&file.robot.tool))?;
         let invalid =
             |(field, problem): (String, String)| LoadError::Invalid { path: path.to_path_buf(), field, problem };
         let joints = joint_limits(&chain, &file.motion.joint_accel_deg_s2)
@@ -176,7 +209,7 @@ impl RobotDescription {
             joints,
             links: file.links,
             motion: file.motion,
-            tool: file.tool,
+            tool,
             energy: file.energy,
         };
         description.validate().map_err(invalid)?;
@@ -228,9 +261,6 @@ impl RobotDescription {
             ("motion.linear_accel_m_s2", self.motion.linear_accel_m_s2),
             ("motion.angular_speed_rad_s", self.motion.angular_speed_rad_s),
             ("motion.check_step_m", self.motion.check_step_m),
-            ("tool.length_m", self.tool.length_m),
-            ("tool.grasp_tolerance_m", self.tool.grasp_tolerance_m),
-            ("tool.grasp_angle_tolerance_deg", self.tool.grasp_angle_tolerance_deg),
             ("energy.drive_efficiency", self.energy.drive_efficiency),
         ] {
             positive(field, value)?;
@@ -243,23 +273,19 @@ impl RobotDescription {
                 return Err((field.into(), format!("is a fraction and must be at most 1, got {value}")));
             }
         }
-        let non_negative = [
-            ("tool.actuation_time_s", self.tool.actuation_time_s),
-            ("tool.opening_width_m", self.tool.opening_width_m),
-            ("tool.finger_length_m", self.tool.finger_length_m),
-            ("tool.finger_thickness_m", self.tool.finger_thickness_m),
-            ("tool.mass_kg", self.tool.mass_kg),
-            ("energy.idle_power_w", self.energy.idle_power_w),
-        ];
-        for (field, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err((field.into(), format!("must be zero or more, got {value}")));
-            }
-        }
+        non_negative("energy.idle_power_w", self.energy.idle_power_w)?;
         if !self.robot.base.iter().all(|v| v.is_finite()) {
             return Err(("robot.base".into(), "must be finite numbers".into()));
         }
         Ok(())
+    }
+}
+
+fn non_negative(field: &str, value: f64) -> Result<(), (String, String)> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err((field.to_owned(), format!("must be zero or more, got {value}")))
     }
 }
 

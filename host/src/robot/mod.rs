@@ -7,7 +7,7 @@ pub mod kinematics;
 pub mod motion;
 pub mod urdf;
 
-pub use description::{EffectorKind, JointLimits, RobotDescription, RobotType};
+pub use description::{EffectorKind, JointLimits, RobotDescription, RobotType, ToolSection};
 
 use crate::action::{ActionError, ActionErrorKind};
 use crate::geometry::{Pose, Quat, Transform, Vec3, wrap_angle};

@@ -11,7 +11,7 @@ pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Obsta
 use std::path::{Path, PathBuf};
 
 use crate::load::{self, LoadError};
-use crate::robot::RobotDescription;
+use crate::robot::{RobotDescription, ToolSection};
 
 /// A task file with its robot loaded and every cross-reference checked.
 #[derive(Clone, Debug)]
@@ -26,7 +26,10 @@ impl Task {
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let file: TaskFile = load::toml_file(path)?;
         file.validate().map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
-        let robot = RobotDescription::load(&relative_to(path, &file.robot))?;
+        let mut robot = RobotDescription::load(&relative_to(path, &file.robot))?;
+        if let Some(tool) = &file.tool {
+            robot.tool = ToolSection::load(&relative_to(path, tool))?;
+        }
         Ok(Self { path: path.to_path_buf(), file, robot })
     }
 

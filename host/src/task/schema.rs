@@ -15,6 +15,8 @@ pub struct TaskFile {
     pub title: String,
     /// The robot file, relative to the task file.
     pub robot: String,
+    /// A tool file (relative to the task file) fitted instead of the robot's own.
+    pub tool: Option<String>,
     /// The reference program, relative to the task file.
     pub reference_program: String,
     /// The natural-language task description used in prompts.
