@@ -7,38 +7,22 @@ mod common;
 
 use std::path::PathBuf;
 
-use mortar::run::{self, Program};
-use mortar::sandbox::Limits;
+use common::{condition, unmet};
 use mortar::task::Task;
 use serde_json::Value;
 
-fn task() -> Task {
-    Task::load(&common::root().join("tasks/01-brick-wall.toml")).unwrap()
+const TASK: &str = "tasks/01-brick-wall.toml";
+
+fn report_of(source: &str) -> Value {
+    common::report_for(TASK, source)
 }
 
 fn reference() -> String {
-    std::fs::read_to_string(common::root().join("tasks/01-brick-wall.py")).unwrap()
+    common::reference_of(TASK)
 }
 
-fn report_of(source: &str) -> Value {
-    let program = Program { path: PathBuf::from("wall.py"), source: source.to_owned() };
-    common::report_json(&run::run(common::sandbox(), task(), program, Limits::default()).unwrap())
-}
-
-/// The reference program with one piece of text replaced (which must be there).
 fn variant(from: &str, to: &str) -> String {
-    let source = reference();
-    assert!(source.contains(from), "the reference program has no {from:?}");
-    source.replace(from, to)
-}
-
-fn condition<'a>(report: &'a Value, id: &str) -> &'a Value {
-    report["conditions"].as_array().unwrap().iter().find(|c| c["id"] == id).unwrap()
-}
-
-fn unmet(report: &Value) -> Vec<String> {
-    let conditions = report["conditions"].as_array().unwrap();
-    conditions.iter().filter(|c| c["met"] == false).map(|c| c["id"].as_str().unwrap().to_owned()).collect()
+    common::variant_of(TASK, from, to)
 }
 
 #[test]

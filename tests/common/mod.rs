@@ -77,3 +77,36 @@ pub fn without_timing(mut report: Value) -> Value {
     }
     report
 }
+
+/// Runs `source` on the task file `task` (relative to the repository) and returns the report.
+pub fn report_for(task: &str, source: &str) -> Value {
+    let task = Task::load(&root().join(task)).expect("the task loads");
+    let program = Program { path: PathBuf::from("program.py"), source: source.to_owned() };
+    report_json(&run::run(sandbox(), task, program, Limits::default()).expect("the sandbox runs the program"))
+}
+
+/// The reference program of the task file `task`.
+pub fn reference_of(task: &str) -> String {
+    let task = Task::load(&root().join(task)).expect("the task loads");
+    std::fs::read_to_string(task.reference_program()).expect("the reference program reads")
+}
+
+/// The task's reference program with one piece of text replaced (which must be there).
+pub fn variant_of(task: &str, from: &str, to: &str) -> String {
+    let source = reference_of(task);
+    assert!(source.contains(from), "the reference program has no {from:?}");
+    source.replace(from, to)
+}
+
+/// The report's condition `id`.
+pub fn condition<'a>(report: &'a Value, id: &str) -> &'a Value {
+    report["conditions"].as_array().and_then(|c| c.iter().find(|c| c["id"] == id)).expect("the condition exists")
+}
+
+/// The ids of the unmet conditions.
+pub fn unmet(report: &Value) -> Vec<String> {
+    report["conditions"]
+        .as_array()
+        .map(|c| c.iter().filter(|c| c["met"] == false).filter_map(|c| c["id"].as_str().map(str::to_owned)).collect())
+        .unwrap_or_default()
+}

@@ -168,9 +168,7 @@ impl Cell {
         let piece = &self.world.pieces[index];
         match self.targets.iter().find(|(o, _, _)| *o == order) {
             Some((_, target_object, pose)) if *target_object == piece.name => {
-                let transform = pose.transform();
-                let point = transform.translation + transform.rotation * piece.grasp_offset();
-                Ok(Done::value(ActionValue::Pose(Pose { x: point.x, y: point.y, z: point.z, ..*pose })))
+                Ok(Done::value(ActionValue::Pose(self.world.grasp_pose_at(index, pose))))
             }
             Some((_, target_object, _)) => Err(ActionError::invalid_argument(format!(
                 "assembly step {order} places {target_object}, not {}",

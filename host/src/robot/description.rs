@@ -154,8 +154,7 @@ impl ToolSection {
     /// Loads and checks a tool file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let tool: ToolSection = load::toml_file(path)?;
-        tool.validate()
-            .map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
+        tool.validate().map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
         Ok(tool)
     }
 

@@ -166,11 +166,15 @@ impl World {
     /// The grasp pose of piece `index` where it lies now, to the micrometre and
     /// microradian (what a perception system could report; it hides solver noise).
     pub fn grasp_pose(&self, index: usize) -> Pose {
-        let piece = &self.pieces[index];
-        let transform = piece.pose.transform();
-        let point = transform.translation + transform.rotation * piece.grasp_offset();
-        let pose = Pose { x: point.x, y: point.y, z: point.z, ..piece.pose };
+        let pose = self.grasp_pose_at(index, &self.pieces[index].pose);
         Pose::from_array(pose.as_array().map(|v| (v * 1e6).round() / 1e6))
+    }
+
+    /// The grasp pose piece `index` would have with its centre at `pose`.
+    pub fn grasp_pose_at(&self, index: usize, pose: &Pose) -> Pose {
+        let transform = pose.transform();
+        let point = transform.translation + transform.rotation * self.pieces[index].grasp_offset();
+        Pose { x: point.x, y: point.y, z: point.z, ..*pose }
     }
 
     /// The tool takes hold of piece `index`, keeping it where it is relative to the tool.

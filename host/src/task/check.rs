@@ -3,9 +3,12 @@
 //! material, pieces that rest on a table inside their area, and no two pieces in the
 //! same place.
 
-use crate::geometry::Pose;
+use rapier3d_f64::parry::query::intersection_test;
+use rapier3d_f64::parry::shape::Cuboid;
+
+use crate::geometry::{Pose, Vec3};
 use crate::robot::Robot;
-use crate::sim::World;
+use crate::sim::{Piece, World};
 use crate::task::Task;
 
 /// Height above a grasp pose the tool must also reach (the usual safe distance), metres.
@@ -61,13 +64,18 @@ pub fn check(task: &Task) -> Vec<Finding> {
     }
     for (i, a) in world.pieces.iter().enumerate() {
         for b in &world.pieces[i + 1..] {
-            let apart = a.pose.position().distance(&b.pose.position());
-            if apart < 0.5 * a.size[0].min(b.size[0]) {
-                add(format!("objects {} and {}", a.name, b.name), format!("overlap in storage ({apart:.3} m apart)"));
+            if overlap(a, b) {
+                add(format!("objects {} and {}", a.name, b.name), "overlap in storage".into());
             }
         }
     }
     findings
+}
+
+/// Whether two pieces share more than a touching face (1 mm).
+fn overlap(a: &Piece, b: &Piece) -> bool {
+    let shrunk = |p: &Piece| Cuboid::new(p.half_extents() - Vec3::splat(0.001));
+    intersection_test(&a.pose.transform(), &shrunk(a), &b.pose.transform(), &shrunk(b)).is_ok_and(|r| r.intersecting)
 }
 
 /// Why the tool cannot reach `pose` and the point straight above it, if it cannot.

@@ -1,6 +1,9 @@
 //! Condition checkers: each reads the action trace and the final world and says
 //! whether its condition holds, and why not.
 
+mod grasping;
+mod placement;
+
 use serde::Deserialize;
 
 use crate::action::ActionErrorKind;
@@ -43,6 +46,25 @@ pub enum ConditionCheck {
         #[serde(default = "default_drift_deg")]
         max_rotation_deg: f64,
     },
+    /// Every piece is let go only at its target (the pump is switched off, or the gripper
+    /// opened, with the piece within the tolerance of its place).
+    ReleasedOnlyAtTargets {
+        #[serde(default = "default_position_tolerance_mm")]
+        tolerance_mm: f64,
+    },
+    /// Arriving at a piece in storage, the effector takes hold of it before moving on
+    /// (suction on before lifting).
+    GraspOnArrival,
+    /// Neighbouring pieces of the structure are `gap_mm` apart, edge to edge.
+    JointGaps {
+        gap_mm: f64,
+        #[serde(default = "default_gap_tolerance_mm")]
+        tolerance_mm: f64,
+    },
+}
+
+fn default_gap_tolerance_mm() -> f64 {
+    2.0
 }
 
 impl ConditionCheck {
@@ -116,6 +138,11 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::StructureStable { max_displacement_mm, max_rotation_deg } => {
             structure_stable(cell, *max_displacement_mm, *max_rotation_deg)
         }
+        ConditionCheck::ReleasedOnlyAtTargets { tolerance_mm } => {
+            placement::released_only_at_targets(task, cell, *tolerance_mm)
+        }
+        ConditionCheck::GraspOnArrival => grasping::grasp_on_arrival(task, cell),
+        ConditionCheck::JointGaps { gap_mm, tolerance_mm } => placement::joint_gaps(task, cell, *gap_mm, *tolerance_mm),
     }
 }
 

@@ -1,0 +1,52 @@
+//! Checkers of how pieces are taken.
+
+use super::{ConditionOutcome, summarize};
+use crate::action::Action;
+use crate::cell::Cell;
+use crate::cell::trace::Effect;
+use crate::geometry::Pose;
+use crate::task::TaskFile;
+
+/// After a motion that brings the tool onto a piece where it lay at the start, the next
+/// action must take hold of it: no lifting off with the pump still off.
+pub fn grasp_on_arrival(task: &TaskFile, cell: &Cell) -> ConditionOutcome {
+    let world = &cell.world;
+    let tolerance = cell.robot.description.tool.grasp_tolerance_m;
+    let starts: Vec<(usize, Pose)> = task
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, object)| (i, world.grasp_pose_at(i, &Pose::from_array(object.pose))))
+        .collect();
+    let trace = cell.trace();
+    let mut problems = Vec::new();
+    let mut arrivals = 0;
+    for (i, entry) in trace.iter().enumerate().filter(|(_, e)| e.is_motion()) {
+        let arrived =
+            starts.iter().find(|(_, pose)| entry.tool_after.position().distance(&pose.position()) <= tolerance);
+        let Some((index, _)) = arrived else { continue };
+        if trace[..i]
+            .iter()
+            .any(|e| matches!(&e.effect, Some(Effect::Grasped { object }) if *object == world.pieces[*index].name))
+        {
+            continue; // Already taken once: this is not its storage place any more.
+        }
+        arrivals += 1;
+        let next = trace[i + 1..].iter().find(|e| !is_perception(&e.action));
+        let grasped = next.is_some_and(|e| matches!(&e.effect, Some(Effect::Grasped { .. })));
+        if !grasped {
+            let what = next.map_or("nothing", |e| e.action.name());
+            problems
+                .push(format!("at {} (action {i}) the next action was {what}, not a grasp", world.pieces[*index].name));
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!("{arrivals} arrivals at pieces, each followed by a grasp"))
+    } else {
+        ConditionOutcome::violated(summarize(&problems))
+    }
+}
+
+fn is_perception(action: &Action) -> bool {
+    matches!(action, Action::GetAreaPosition { .. } | Action::GetPickPosition { .. } | Action::GetPlacePosition { .. })
+}

@@ -1,0 +1,73 @@
+//! Checkers of where pieces are let go and how they lie next to each other.
+
+use super::{ConditionOutcome, summarize};
+use crate::cell::Cell;
+use crate::cell::trace::Effect;
+use crate::geometry::Pose;
+use crate::task::TaskFile;
+
+/// Each release happens with the piece within `tolerance_mm` of its target's grasp pose.
+pub fn released_only_at_targets(task: &TaskFile, cell: &Cell, tolerance_mm: f64) -> ConditionOutcome {
+    let world = &cell.world;
+    let mut problems = Vec::new();
+    let mut releases = 0;
+    for (i, entry) in cell.trace().iter().enumerate() {
+        let Some(Effect::Released { object }) = &entry.effect else { continue };
+        releases += 1;
+        let target = task.targets.iter().find(|t| &t.object == object);
+        let index = world.pieces.iter().position(|p| &p.name == object);
+        let (Some(target), Some(index)) = (target, index) else {
+            problems.push(format!("{object} (action {i}) is not part of the structure"));
+            continue;
+        };
+        let place = world.grasp_pose_at(index, &Pose::from_array(target.pose));
+        let off_mm = entry.tool_after.position().distance(&place.position()) * 1000.0;
+        if off_mm > tolerance_mm {
+            problems.push(format!(
+                "{object} was let go {off_mm:.0} mm from its place (action {i}; {:+.3} m above it)",
+                entry.tool_after.z - place.z
+            ));
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!("{releases} releases, each within {tolerance_mm} mm of its place"))
+    } else {
+        ConditionOutcome::violated(summarize(&problems))
+    }
+}
+
+/// Neighbouring targets (side by side along X or Y, one piece size plus the gap apart)
+/// must end `gap_mm` ± `tolerance_mm` apart edge to edge.
+pub fn joint_gaps(task: &TaskFile, cell: &Cell, gap_mm: f64, tolerance_mm: f64) -> ConditionOutcome {
+    let world = &cell.world;
+    let mut problems = Vec::new();
+    let mut joints = 0;
+    for (i, a) in task.targets.iter().enumerate() {
+        for b in &task.targets[i + 1..] {
+            let (Some(pa), Some(pb)) =
+                (world.pieces.iter().find(|p| p.name == a.object), world.pieces.iter().find(|p| p.name == b.object))
+            else {
+                continue;
+            };
+            // Which axis they neighbour along, from the design.
+            let design = [b.pose[0] - a.pose[0], b.pose[1] - a.pose[1]];
+            let Some(axis) = (0..2).find(|&k| {
+                let expected = (pa.size[k] + pb.size[k]) / 2.0 + gap_mm / 1000.0;
+                (design[k].abs() - expected).abs() < 0.25 * expected && design[1 - k].abs() < 0.25 * pa.size[1 - k]
+            }) else {
+                continue;
+            };
+            joints += 1;
+            let centres = [pb.pose.x - pa.pose.x, pb.pose.y - pa.pose.y];
+            let gap = (centres[axis].abs() - (pa.size[axis] + pb.size[axis]) / 2.0) * 1000.0;
+            if (gap - gap_mm).abs() > tolerance_mm {
+                problems.push(format!("the joint between {} and {} is {gap:.1} mm", pa.name, pb.name));
+            }
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!("{joints} joints, each {gap_mm} ± {tolerance_mm} mm"))
+    } else {
+        ConditionOutcome::violated(format!("joints should be {gap_mm} mm: {}", summarize(&problems)))
+    }
+}
