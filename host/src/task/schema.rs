@@ -104,6 +104,9 @@ pub struct Target {
     pub order: i64,
     pub object: String,
     pub pose: [f64; 6],
+    /// The side of the structure the piece belongs to ("front", "back"), where the
+    /// task's conditions care.
+    pub side: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]

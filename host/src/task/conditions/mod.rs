@@ -1,6 +1,7 @@
 //! Condition checkers: each reads the action trace and the final world and says
 //! whether its condition holds, and why not.
 
+mod fitting;
 mod grasping;
 mod placement;
 
@@ -55,6 +56,11 @@ pub enum ConditionCheck {
     /// Arriving at a piece in storage, the effector takes hold of it before moving on
     /// (suction on before lifting).
     GraspOnArrival,
+    /// Before each fit-in, the piece is drawn out horizontally by `min_m` to `max_m` at
+    /// its place and pushed back in (room for epoxy putty).
+    DrawingOut { min_m: f64, max_m: f64 },
+    /// Consecutive placements alternate between the targets' sides.
+    AlternatingSides,
     /// Neighbouring pieces of the structure are `gap_mm` apart, edge to edge.
     JointGaps {
         gap_mm: f64,
@@ -142,6 +148,8 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
             placement::released_only_at_targets(task, cell, *tolerance_mm)
         }
         ConditionCheck::GraspOnArrival => grasping::grasp_on_arrival(task, cell),
+        ConditionCheck::DrawingOut { min_m, max_m } => fitting::drawing_out(trace, *min_m, *max_m),
+        ConditionCheck::AlternatingSides => fitting::alternating_sides(task, trace),
         ConditionCheck::JointGaps { gap_mm, tolerance_mm } => placement::joint_gaps(task, cell, *gap_mm, *tolerance_mm),
     }
 }

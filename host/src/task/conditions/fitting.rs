@@ -1,0 +1,67 @@
+//! Checkers of how pieces are fitted in: the drawing-out movement and the alternation of
+//! sides.
+
+use super::{ConditionOutcome, handling_events, summarize};
+use crate::cell::trace::{Effect, TraceEntry};
+use crate::task::TaskFile;
+
+/// Distance below which two tool positions count as the same point, metres.
+const SAME_POINT_M: f64 = 0.002;
+
+/// Before each release: a motion to the place, a horizontal motion of `min_m`..`max_m`
+/// away from it, and a motion back to it.
+pub fn drawing_out(trace: &[TraceEntry], min_m: f64, max_m: f64) -> ConditionOutcome {
+    let mut problems = Vec::new();
+    let mut fits = 0;
+    for (index, what, object, at) in handling_events(trace) {
+        if what != "release" {
+            continue;
+        }
+        fits += 1;
+        let motions: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).take(3).collect();
+        let [back_in, out, to_place] = motions[..] else {
+            problems.push(format!("{object} (action {index}) was released without a drawing-out movement"));
+            continue;
+        };
+        let out_point = out.tool_after;
+        let horizontal = ((out_point.x - at.x).powi(2) + (out_point.y - at.y).powi(2)).sqrt();
+        let level = (out_point.z - at.z).abs() <= SAME_POINT_M;
+        let returns = back_in.tool_after.position().distance(&at.position()) <= SAME_POINT_M
+            && to_place.tool_after.position().distance(&at.position()) <= SAME_POINT_M;
+        if !(returns && level && (min_m..=max_m).contains(&horizontal)) {
+            problems.push(format!(
+                "{object} (action {index}) was not drawn out {min_m}–{max_m} m and pushed back in at its place before release (the moves before it went {horizontal:.3} m sideways)"
+            ));
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!("{fits} fit-ins, each after a drawing-out movement of {min_m}–{max_m} m"))
+    } else {
+        ConditionOutcome::violated(summarize(&problems))
+    }
+}
+
+/// Consecutive releases go to targets of different sides.
+pub fn alternating_sides(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutcome {
+    let side_of = |object: &str| task.targets.iter().find(|t| t.object == object).and_then(|t| t.side.clone());
+    let sides: Vec<(String, Option<String>)> = trace
+        .iter()
+        .filter_map(|e| match &e.effect {
+            Some(Effect::Released { object }) => Some((object.clone(), side_of(object))),
+            _ => None,
+        })
+        .collect();
+    let repeats: Vec<String> = sides
+        .windows(2)
+        .filter(|pair| pair[0].1 == pair[1].1)
+        .map(|pair| {
+            let side = pair[1].1.as_deref().unwrap_or("no side");
+            format!("{} followed {} on the same side ({side})", pair[1].0, pair[0].0)
+        })
+        .collect();
+    if repeats.is_empty() {
+        ConditionOutcome::met(format!("{} placements alternating sides", sides.len()))
+    } else {
+        ConditionOutcome::violated(summarize(&repeats))
+    }
+}

@@ -1,0 +1,53 @@
+//! Task 8, the vault's two leaves built alternately with a drawing-out movement before
+//! each fit-in: the reference program meets every condition, and each special condition
+//! can fail.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use common::{condition, errors, unmet};
+use serde_json::Value;
+
+const TASK: &str = "tasks/08-vault-leaves.toml";
+
+fn report_of(source: &str) -> Value {
+    common::report_for(TASK, source)
+}
+
+fn variant(from: &str, to: &str) -> String {
+    common::variant_of(TASK, from, to)
+}
+
+#[test]
+fn the_reference_program_builds_both_leaves_meeting_every_condition() {
+    let report = report_of(&common::reference_of(TASK));
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+    assert_eq!(errors(&report), vec![]);
+}
+
+#[test]
+fn fitting_in_without_drawing_out_fails_that_condition_as_a_wrong_action() {
+    let report = report_of(&variant("    move_to(shifted(place, away, 0))\n    move_to(place)\n", ""));
+    assert_eq!(report["executable"], true);
+    assert_eq!(unmet(&report), vec!["drawing-out"]);
+    let errors = errors(&report);
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0].0, "wrong_action");
+}
+
+#[test]
+fn drawing_out_too_far_fails_the_condition() {
+    let report = report_of(&variant("DRAW_OUT = 0.03", "DRAW_OUT = 0.1"));
+    let detail = condition(&report, "drawing-out")["detail"].as_str().unwrap();
+    assert!(detail.contains("went 0.100 m sideways"), "{detail}");
+}
+
+#[test]
+fn building_one_side_before_the_other_fails_the_alternation() {
+    let source = variant("for i in range(1, 9):", "for i in [1, 3, 5, 7, 2, 4, 6, 8]:");
+    let report = report_of(&source);
+    assert_eq!(condition(&report, "alternating-sides")["met"], false);
+    let detail = condition(&report, "alternating-sides")["detail"].as_str().unwrap();
+    assert!(detail.contains("brick_3 followed brick_1 on the same side (front)"), "{detail}");
+}
