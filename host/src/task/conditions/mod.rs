@@ -61,6 +61,12 @@ pub enum ConditionCheck {
     DrawingOut { min_m: f64, max_m: f64 },
     /// Consecutive placements alternate between the targets' sides.
     AlternatingSides,
+    /// Every piece's yaw matches its target's, up to the piece's symmetry (a box looks
+    /// the same turned half a turn).
+    TargetYaw {
+        #[serde(default = "default_angle_tolerance_deg")]
+        tolerance_deg: f64,
+    },
     /// Neighbouring pieces of the structure are `gap_mm` apart, edge to edge.
     JointGaps {
         gap_mm: f64,
@@ -150,6 +156,7 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::GraspOnArrival => grasping::grasp_on_arrival(task, cell),
         ConditionCheck::DrawingOut { min_m, max_m } => fitting::drawing_out(trace, *min_m, *max_m),
         ConditionCheck::AlternatingSides => fitting::alternating_sides(task, trace),
+        ConditionCheck::TargetYaw { tolerance_deg } => placement::target_yaw(task, cell, *tolerance_deg),
         ConditionCheck::JointGaps { gap_mm, tolerance_mm } => placement::joint_gaps(task, cell, *gap_mm, *tolerance_mm),
     }
 }

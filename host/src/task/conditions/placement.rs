@@ -3,7 +3,7 @@
 use super::{ConditionOutcome, summarize};
 use crate::cell::Cell;
 use crate::cell::trace::Effect;
-use crate::geometry::Pose;
+use crate::geometry::{Pose, wrap_angle};
 use crate::task::TaskFile;
 
 /// Each release happens with the piece within `tolerance_mm` of its target's grasp pose.
@@ -69,5 +69,31 @@ pub fn joint_gaps(task: &TaskFile, cell: &Cell, gap_mm: f64, tolerance_mm: f64) 
         ConditionOutcome::met(format!("{joints} joints, each {gap_mm} ± {tolerance_mm} mm"))
     } else {
         ConditionOutcome::violated(format!("joints should be {gap_mm} mm: {}", summarize(&problems)))
+    }
+}
+
+/// Each piece's yaw against its target's, modulo half a turn (boxes are symmetric).
+pub fn target_yaw(task: &TaskFile, cell: &Cell, tolerance_deg: f64) -> ConditionOutcome {
+    let mut problems = Vec::new();
+    for target in &task.targets {
+        let Some(piece) = cell.world.pieces.iter().find(|p| p.name == target.object) else { continue };
+        let difference = wrap_angle(piece.pose.yaw - target.pose[3]);
+        let off = (difference - std::f64::consts::PI * (difference / std::f64::consts::PI).round()).abs().to_degrees();
+        if off > tolerance_deg {
+            problems.push(format!(
+                "{} lies at yaw {:.1}°, its side of the structure needs {:.1}°",
+                piece.name,
+                piece.pose.yaw.to_degrees(),
+                target.pose[3].to_degrees()
+            ));
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!(
+            "all {} pieces turned to their sides within {tolerance_deg}°",
+            task.targets.len()
+        ))
+    } else {
+        ConditionOutcome::violated(summarize(&problems))
     }
 }
