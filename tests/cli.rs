@@ -210,3 +210,15 @@ fn check_passes_the_shipped_tasks_and_explains_what_is_wrong_with_a_broken_one()
     assert!(report.contains("target 12 (brick_12): cannot be placed"), "{report}");
     assert!(report.contains("object brick_12: does not rest where the file puts it"), "{report}");
 }
+
+#[test]
+fn the_suite_runs_every_reference_program_and_all_meet_their_task() {
+    let output = mortar(&["suite", &common::root().join("tasks").display().to_string()]);
+    assert_eq!(output.status.code(), Some(0), "{}{}", stdout(&output), stderr(&output));
+    let text = stdout(&output);
+    let tasks = std::fs::read_dir(common::root().join("tasks"))
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "toml"))
+        .count();
+    assert!(text.contains(&format!("{tasks} tasks, {tasks} met, 0 failed")), "{text}");
+}

@@ -34,6 +34,8 @@ enum Command {
     Tasks(tasks::TasksArgs),
     /// Check that a task file can be solved: reach, effectors, resting pieces.
     Check(tasks::CheckArgs),
+    /// Run every task's reference program and show whether each is met.
+    Suite(tasks::SuiteArgs),
     /// Measure cold start, warm instantiation, a host call and a 100-action program.
     Bench(bench::BenchArgs),
 }
@@ -89,6 +91,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run_command(&args),
         Command::Tasks(args) => tasks::list(&args),
         Command::Check(args) => tasks::check(&args),
+        Command::Suite(args) => tasks::suite(&args),
         Command::Bench(args) => bench::run(&args),
     }
 }

@@ -1,12 +1,14 @@
 //! `mortar tasks` and `mortar check`: what task files there are, and whether one can be
 //! solved.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
 
-use super::{EXIT_BAD_INPUT, EXIT_FAILED, bad_input};
+use super::{EXIT_BAD_INPUT, EXIT_FAILED, SandboxArgs, bad_input};
+use crate::run::{self, Program};
+use crate::sandbox::Sandbox;
 use crate::task::{Task, check};
 
 #[derive(Args)]
@@ -14,6 +16,15 @@ pub struct TasksArgs {
     /// The folder of task files.
     #[arg(default_value = "tasks")]
     dir: PathBuf,
+}
+
+#[derive(Args)]
+pub struct SuiteArgs {
+    /// The folder of task files.
+    #[arg(default_value = "tasks")]
+    dir: PathBuf,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
 }
 
 #[derive(Args)]
@@ -25,16 +36,10 @@ pub struct CheckArgs {
 /// Lists every `*.toml` task of the folder, in name order. A file that does not load is
 /// named with its error, and the command exits 2 after listing the rest.
 pub fn list(args: &TasksArgs) -> ExitCode {
-    let entries = match std::fs::read_dir(&args.dir) {
-        Ok(entries) => entries,
-        Err(error) => return bad_input(format!("{}: cannot read the folder: {error}", args.dir.display())),
+    let paths = match task_files(&args.dir) {
+        Ok(paths) => paths,
+        Err(code) => return code,
     };
-    let mut paths: Vec<PathBuf> = entries
-        .filter_map(Result::ok)
-        .map(|entry| entry.path())
-        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    paths.sort();
     println!("{:<22} {:<22} {:<22} {:>10}  title", "task", "robot", "type", "conditions");
     let mut broken = 0;
     for path in &paths {
@@ -54,6 +59,76 @@ pub fn list(args: &TasksArgs) -> ExitCode {
         }
     }
     if broken > 0 { ExitCode::from(EXIT_BAD_INPUT) } else { ExitCode::SUCCESS }
+}
+
+/// The `*.toml` files of a folder, in name order.
+fn task_files(dir: &Path) -> Result<Vec<PathBuf>, ExitCode> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|error| bad_input(format!("{}: cannot read the folder: {error}", dir.display())))?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .map(|entry| entry.path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    Ok(paths)
+}
+
+/// Runs the reference program of every task of the folder in one process and prints
+/// a line per task; exit 0 when every task is met, 1 otherwise, 2 for a file that does
+/// not load.
+pub fn suite(args: &SuiteArgs) -> ExitCode {
+    let paths = match task_files(&args.dir) {
+        Ok(paths) => paths,
+        Err(code) => return code,
+    };
+    let sandbox = match Sandbox::new(args.sandbox.cache_dir()) {
+        Ok(sandbox) => sandbox,
+        Err(error) => return bad_input(format!("internal: {error}")),
+    };
+    println!("{:<22} {:>6} {:>8} {:>10} {:>9}", "task", "recall", "errors", "working s", "wall ms");
+    let started = std::time::Instant::now();
+    let (mut failed, mut broken) = (0, 0);
+    for path in &paths {
+        let loaded = Task::load(path).map_err(|e| e.to_string()).and_then(|task| {
+            let program = Program::load(&task.reference_program()).map_err(|e| e.to_string())?;
+            Ok((task, program))
+        });
+        let (task, program) = match loaded {
+            Ok(loaded) => loaded,
+            Err(error) => {
+                broken += 1;
+                eprintln!("error: {error}");
+                continue;
+            }
+        };
+        let task_started = std::time::Instant::now();
+        let run = match run::run(&sandbox, task, program, args.sandbox.limits()) {
+            Ok(run) => run,
+            Err(error) => return bad_input(format!("internal: {error}")),
+        };
+        let report = run.report();
+        failed += usize::from(!report.task_met());
+        println!(
+            "{:<22} {:>6.2} {:>8} {:>10.1} {:>9.1}",
+            report.task,
+            report.condition_recall,
+            report.errors.len(),
+            report.working_time_s,
+            task_started.elapsed().as_secs_f64() * 1000.0
+        );
+    }
+    println!(
+        "{} tasks, {} met, {failed} failed, in {:.0} ms",
+        paths.len() - broken,
+        paths.len() - broken - failed,
+        started.elapsed().as_secs_f64() * 1000.0
+    );
+    match (broken, failed) {
+        (0, 0) => ExitCode::SUCCESS,
+        (0, _) => ExitCode::from(EXIT_FAILED),
+        _ => ExitCode::from(EXIT_BAD_INPUT),
+    }
 }
 
 /// Checks one task: exit 0 when nothing is wrong, 1 with the problems listed, 2 when
