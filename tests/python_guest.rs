@@ -171,3 +171,29 @@ fn unknown_names_are_name_errors_not_host_calls() {
     assert_eq!(errors, vec![("runtime".into(), Some(1), "NameError: name 'teleport' is not defined".into())]);
     assert_eq!(report["host_calls"], 0);
 }
+
+#[test]
+fn every_robot_call_carries_its_source_line_even_when_its_error_is_caught() {
+    let report = report_of(
+        "try:\n    fly_to([0, 0, 1])\nexcept NotImplementedError:\n    pass\np = get_pick_position(\n    'brick_1'\n)\ngo_home()\n",
+    );
+    let lines: Vec<_> = report["trace"].as_array().unwrap().iter().map(|e| e["line"].as_u64()).collect();
+    assert_eq!(lines, vec![Some(2), Some(5), Some(8)]);
+    let first = &errors(&report)[0];
+    assert_eq!((first.0.as_str(), first.1), ("wrong_action", Some(2)), "{first:?}");
+}
+
+#[test]
+fn a_program_may_define_its_own_function_with_a_robot_name() {
+    let report = report_of("def move_to(p):\n    print('mine', p)\n\nmove_to([1, 2, 3])\n");
+    assert_eq!(report["output"], "mine [1, 2, 3]\n");
+    assert_eq!(report["host_calls"], 0);
+}
+
+#[test]
+fn tracebacks_show_the_program_as_written() {
+    let report = report_of("def f():\n    move_to([1, 2, 3, 4, 5])\n\nf()\n");
+    let traceback = report["termination"]["traceback"].as_str().unwrap();
+    assert!(traceback.contains("\n    move_to([1, 2, 3, 4, 5])\n"), "{traceback}");
+    assert!(!traceback.contains("__mortar"), "{traceback}");
+}

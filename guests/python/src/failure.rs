@@ -2,6 +2,7 @@
 
 use monty_types::{ExcType, MontyException};
 
+use crate::lines;
 use crate::mortar::robot::script::{Failure, FailureKind};
 
 /// Builds the failure for an uncaught exception. `raised_by_action` tells whether the
@@ -19,9 +20,27 @@ pub fn from_exception(exception: &MontyException, raised_by_action: bool) -> Fai
         kind,
         message: explain(exception),
         line: innermost_line(exception),
-        traceback: exception.to_string(),
+        traceback: readable_traceback(&exception.to_string()),
         action_error: None,
     }
+}
+
+/// The traceback as the program's author wrote the code: the line markers taken out,
+/// and the caret line under a marked line dropped (its columns no longer fit).
+fn readable_traceback(traceback: &str) -> String {
+    let mut out = Vec::new();
+    let mut skip_carets = false;
+    for line in traceback.lines() {
+        let is_carets = !line.trim().is_empty() && line.trim().chars().all(|c| c == '^' || c == '~');
+        if skip_carets && is_carets {
+            skip_carets = false;
+            continue;
+        }
+        let restored = lines::restore(line);
+        skip_carets = restored != line;
+        out.push(restored);
+    }
+    out.join("\n")
 }
 
 /// The line of the innermost frame that has one.

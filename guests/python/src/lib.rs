@@ -9,6 +9,7 @@
 mod api;
 mod convert;
 mod failure;
+mod lines;
 mod printer;
 mod runner;
 

@@ -9,6 +9,8 @@ use monty_types::{
 
 use crate::api::{self, CallError};
 use crate::failure;
+use crate::lines;
+use crate::mortar::robot::console;
 use crate::mortar::robot::script::{Failure, ScriptLimits};
 use crate::mortar::robot::types::ActionError;
 use crate::printer::HostPrinter;
@@ -42,7 +44,7 @@ fn drive(
     printer: &mut HostPrinter,
     last_refusal: &mut Option<LastRefusal>,
 ) -> Result<(), MontyException> {
-    let runner = MontyRun::new(source, filename, Vec::new(), CompileOptions::default())?;
+    let runner = MontyRun::new(lines::instrument(&source), filename, Vec::new(), CompileOptions::default())?;
     let limits = ResourceLimits {
         // Without monty's allocator this bounds up-front allocations (`[0] * 10**9`);
         // the host's memory limit bounds everything.
@@ -57,12 +59,25 @@ fn drive(
         progress = match progress {
             RunProgress::Complete(_) => return Ok(()),
             RunProgress::NameLookup(lookup) => {
-                let answer = if api::is_robot_function(&lookup.name) {
+                let answer = if api::is_robot_function(&lookup.name) || lookup.name == lines::MARKER {
                     NameLookupResult::Value(MontyObject::Function { name: lookup.name.clone(), docstring: None })
                 } else {
                     NameLookupResult::Undefined
                 };
                 lookup.resume(answer, PrintWriter::Callback(printer))?
+            }
+            RunProgress::FunctionCall(call) if call.function_name == lines::MARKER => {
+                let result = match &call.args[..] {
+                    [MontyObject::Int(line), function] => {
+                        console::source_line(u32::try_from(*line).unwrap_or(0));
+                        ExtFunctionResult::Return(function.clone())
+                    }
+                    _ => ExtFunctionResult::Error(MontyException::new(
+                        ExcType::TypeError,
+                        Some(format!("{}() is the interpreter's own; do not call it", lines::MARKER)),
+                    )),
+                };
+                call.resume(result, PrintWriter::Callback(printer))?
             }
             RunProgress::FunctionCall(call) => {
                 printer.flush();

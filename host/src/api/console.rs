@@ -33,4 +33,9 @@ impl Host for ApiHost {
         self.output.append(&text);
         Ok(())
     }
+
+    fn source_line(&mut self, line: u32) -> wasmtime::Result<()> {
+        self.next_line = (line > 0).then_some(line);
+        Ok(())
+    }
 }

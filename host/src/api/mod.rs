@@ -20,6 +20,8 @@ use crate::sandbox::wasi::SimulationClock;
 pub struct ApiHost {
     pub cell: Cell,
     pub output: CapturedOutput,
+    /// The source line the guest announced for its next robot call.
+    next_line: Option<u32>,
     host_calls: u64,
     max_host_calls: u64,
     clock: SimulationClock,
@@ -30,6 +32,7 @@ impl ApiHost {
         Self {
             cell,
             output: CapturedOutput::new(max_output_bytes),
+            next_line: None,
             host_calls: 0,
             max_host_calls,
             clock: SimulationClock::default(),
@@ -52,7 +55,7 @@ impl ApiHost {
         if self.host_calls > self.max_host_calls {
             return Err(wasmtime::Error::new(HostCallLimitExceeded(self.max_host_calls)));
         }
-        let result = self.cell.perform(action);
+        let result = self.cell.perform(action, self.next_line.take());
         self.clock.set_seconds(self.cell.clock_s());
         Ok(result.map_err(to_wit_error))
     }

@@ -98,8 +98,9 @@ impl Cell {
         self.drift = Some(drift);
     }
 
-    /// Performs one action and records it, whatever the outcome.
-    pub fn perform(&mut self, action: Action) -> Result<ActionValue, ActionError> {
+    /// Performs one action and records it, whatever the outcome. `line` is the program's
+    /// source line of the call, where known.
+    pub fn perform(&mut self, action: Action, line: Option<u32>) -> Result<ActionValue, ActionError> {
         let start_s = self.clock_s;
         let tool_before = self.robot.tool_pose();
         let result = self.execute(&action);
@@ -110,7 +111,17 @@ impl Cell {
         self.clock_s += duration_s;
         let energy_j = work_j + energy::idle_energy_j(&self.robot, duration_s);
         let tool_after = self.robot.tool_pose();
-        self.trace.push(TraceEntry { action, outcome, effect, tool_before, tool_after, start_s, duration_s, energy_j });
+        self.trace.push(TraceEntry {
+            line,
+            action,
+            outcome,
+            effect,
+            tool_before,
+            tool_after,
+            start_s,
+            duration_s,
+            energy_j,
+        });
         value
     }
 

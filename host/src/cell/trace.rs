@@ -19,6 +19,8 @@ pub enum Effect {
 #[derive(Clone, Debug)]
 pub struct TraceEntry {
     pub action: Action,
+    /// The program's source line of the call, where known.
+    pub line: Option<u32>,
     pub outcome: Result<(), ActionError>,
     pub effect: Option<Effect>,
     /// Tool pose before and after the action.
@@ -44,6 +46,8 @@ impl TraceEntry {
 pub struct TraceRecord<'a> {
     pub index: usize,
     pub action: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub line: Option<u32>,
     pub arguments: serde_json::Value,
     pub outcome: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -66,6 +70,7 @@ impl TraceEntry {
         TraceRecord {
             index,
             action: self.action.name(),
+            line: self.line,
             arguments: self.action.arguments(),
             outcome: if self.outcome.is_ok() { "ok" } else { "refused" },
             error: self.outcome.as_ref().err(),

@@ -43,6 +43,9 @@ pub struct ConditionReport {
     /// Whether the run showed a violation (not only stopped before the condition).
     #[serde(skip)]
     violated: bool,
+    /// The program line of the first action at fault.
+    #[serde(skip)]
+    line: Option<u32>,
 }
 
 /// How the program ended.
@@ -128,6 +131,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
                 detail: outcome.detail,
                 mirrors_refusals: condition.check.mirrors_refusals(),
                 violated: outcome.violated,
+                line: outcome.line,
             }
         })
         .collect();
@@ -176,7 +180,7 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
             entry.outcome.as_ref().err().map(|error| ErrorReport {
                 category: refusal_category(error),
                 message: format!("{}: {error}", entry.action.name()),
-                line: None,
+                line: entry.line,
             })
         })
         .collect();
@@ -195,7 +199,7 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
             ConditionCategory::Parameter => ErrorCategory::WrongParameter,
         },
         message: format!("condition {} not met: {} ({})", c.id, c.description, c.detail),
-        line: None,
+        line: c.line,
     }));
     errors
 }

@@ -20,6 +20,7 @@ pub fn grasp_on_arrival(task: &TaskFile, cell: &Cell) -> ConditionOutcome {
         .collect();
     let trace = cell.trace();
     let mut problems = Vec::new();
+    let mut first_line = None;
     let mut arrivals = 0;
     for (i, entry) in trace.iter().enumerate().filter(|(_, e)| e.is_motion()) {
         let arrived =
@@ -35,6 +36,7 @@ pub fn grasp_on_arrival(task: &TaskFile, cell: &Cell) -> ConditionOutcome {
         let next = trace[i + 1..].iter().find(|e| !is_perception(&e.action));
         let grasped = next.is_some_and(|e| matches!(&e.effect, Some(Effect::Grasped { .. })));
         if !grasped {
+            first_line = first_line.or(next.and_then(|e| e.line)).or(entry.line);
             let what = next.map_or("nothing", |e| e.action.name());
             problems
                 .push(format!("at {} (action {i}) the next action was {what}, not a grasp", world.pieces[*index].name));
@@ -43,7 +45,7 @@ pub fn grasp_on_arrival(task: &TaskFile, cell: &Cell) -> ConditionOutcome {
     if problems.is_empty() {
         ConditionOutcome::met(format!("{arrivals} arrivals at pieces, each followed by a grasp"))
     } else {
-        ConditionOutcome::violated(summarize(&problems))
+        ConditionOutcome::violated(summarize(&problems)).at(first_line)
     }
 }
 

@@ -111,6 +111,8 @@ fn default_angle_tolerance_deg() -> f64 {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConditionOutcome {
     pub met: bool,
+    /// The program line of the first action at fault, where there is one.
+    pub line: Option<u32>,
     /// For an unmet condition: whether the run showed a violation (a brick placed out of
     /// order), rather than only not getting that far (a run that stopped early).
     pub violated: bool,
@@ -119,17 +121,22 @@ pub struct ConditionOutcome {
 
 impl ConditionOutcome {
     fn met(detail: impl Into<String>) -> Self {
-        Self { met: true, violated: false, detail: detail.into() }
+        Self { met: true, line: None, violated: false, detail: detail.into() }
     }
 
     /// Unmet because of something the program did.
     fn violated(detail: impl Into<String>) -> Self {
-        Self { met: false, violated: true, detail: detail.into() }
+        Self { met: false, line: None, violated: true, detail: detail.into() }
     }
 
     /// Unmet, but only because the run did not get there.
     fn not_reached(detail: impl Into<String>) -> Self {
-        Self { met: false, violated: false, detail: detail.into() }
+        Self { met: false, line: None, violated: false, detail: detail.into() }
+    }
+
+    /// The same outcome, pointing at a program line.
+    fn at(self, line: Option<u32>) -> Self {
+        Self { line, ..self }
     }
 }
 
@@ -208,16 +215,17 @@ fn checked_before_first_grasp(trace: &[TraceEntry]) -> ConditionOutcome {
         }
         (_, Some(grasp)) => {
             ConditionOutcome::violated(format!("the first grasp (action {grasp}) came before any gripper check"))
+                .at(trace[grasp].line)
         }
         (_, None) => ConditionOutcome::not_reached("no piece was ever grasped"),
     }
 }
 
 fn placed_in_order(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutcome {
-    let releases: Vec<&str> = trace
+    let releases: Vec<(&str, Option<u32>)> = trace
         .iter()
         .filter_map(|e| match &e.effect {
-            Some(Effect::Released { object }) => Some(object.as_str()),
+            Some(Effect::Released { object }) => Some((object.as_str(), e.line)),
             _ => None,
         })
         .collect();
@@ -225,12 +233,13 @@ fn placed_in_order(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutcome {
     steps.sort_by_key(|(order, _)| *order);
     let order_of = |name: &str| steps.iter().find(|(_, object)| *object == name).map(|(order, _)| *order);
     let mut last = i64::MIN;
-    for object in &releases {
+    for (object, line) in &releases {
         let Some(order) = order_of(object) else {
             continue;
         };
         if order < last {
-            return ConditionOutcome::violated(format!("{object} (step {order}) was placed after step {last}"));
+            return ConditionOutcome::violated(format!("{object} (step {order}) was placed after step {last}"))
+                .at(*line);
         }
         last = order;
     }
@@ -280,6 +289,7 @@ fn handling_events(trace: &[TraceEntry]) -> impl Iterator<Item = (usize, &'stati
 fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64) -> ConditionOutcome {
     let mut problems = Vec::new();
     let mut unfinished = None;
+    let mut first_line = None;
     let mut events = 0;
     for (index, what, object, at) in handling_events(trace) {
         events += 1;
@@ -290,20 +300,28 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
             Some(m)
                 if matches!(m.action, crate::action::Action::MoveTo(_))
                     && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
-            Some(m) => problems.push(format!(
-                "the {what} of {object} (action {index}) was approached from {}, not {distance_m} m straight above",
-                describe_start(m, &at)
-            )),
+            Some(m) => {
+                // The motion at fault is the one that ended where the approach began.
+                let before = trace[..index].iter().rev().filter(|e| e.is_motion()).nth(1);
+                first_line = first_line.or(before.and_then(|e| e.line)).or(m.line);
+                problems.push(format!(
+                    "the {what} of {object} (action {index}) was approached from {}, not {distance_m} m straight above",
+                    describe_start(m, &at)
+                ))
+            }
             None => problems.push(format!("the {what} of {object} (action {index}) had no approach motion")),
         }
         match retreat {
             Some(m)
                 if matches!(m.action, crate::action::Action::MoveTo(_))
                     && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
-            Some(m) => problems.push(format!(
-                "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
-                describe_end(m, &at)
-            )),
+            Some(m) => {
+                first_line = first_line.or(m.line);
+                problems.push(format!(
+                    "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
+                    describe_end(m, &at)
+                ))
+            }
             None => {
                 unfinished = Some(format!("after the {what} of {object} (action {index}) the tool did not move away"))
             }
@@ -314,7 +332,7 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
             "{events} grasps and releases, each approached and left {distance_m} m above"
         )),
         (true, Some(unfinished)) => ConditionOutcome::not_reached(unfinished),
-        (false, _) => ConditionOutcome::violated(summarize(&problems)),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
     }
 }
 
