@@ -33,9 +33,10 @@ pub fn instrument(source: &str) -> String {
         .collect();
     // Insert from the end so that earlier offsets stay valid.
     calls.sort_unstable_by_key(|call| std::cmp::Reverse(call.0));
+    let newlines: Vec<usize> = source.match_indices('\n').map(|(at, _)| at).collect();
     let mut text = source.to_owned();
     for (start, end) in calls {
-        let line = source[..start].matches('\n').count() + 1;
+        let line = newlines.partition_point(|&at| at < start) + 1;
         text.insert(end, ')');
         text.insert_str(start, &format!("{MARKER}({line}, "));
     }
