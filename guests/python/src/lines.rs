@@ -1,18 +1,19 @@
 //! Source lines for robot calls. Monty does not say where a suspended call is, so the
 //! script is rewritten before it runs: each call of a robot function by its plain name,
-//! `move_to(p)`, becomes `__mortar_line__(12, move_to)(p)`. The marker reports line 12
-//! and returns the function unchanged. Only the callee's text changes, on its own line,
-//! so line numbers stay true. A name the script binds itself (its own `def move_to`) is
-//! left alone.
+//! `move_to(p)`, gets one more keyword argument, `move_to(p, __mortar_line__=12)`, which
+//! the guest takes off again before the call reaches the host. Text is only inserted,
+//! never a line break, so line numbers stay true. A name the script binds itself (its
+//! own `def move_to`) is left alone.
 
 use std::collections::HashSet;
 
 use ruff_python_ast::visitor::{Visitor, walk_expr, walk_stmt};
 use ruff_python_ast::{ExceptHandler, Expr, ExprContext, Parameter, Stmt};
+use ruff_text_size::{Ranged, TextSize};
 
 use crate::api;
 
-/// The marker function the rewritten calls go through.
+/// The keyword argument that carries a call's line.
 pub const MARKER: &str = "__mortar_line__";
 
 /// The script with every robot call marked with its line; unchanged if it does not parse
@@ -25,20 +26,20 @@ pub fn instrument(source: &str) -> String {
     for statement in &parsed.syntax().body {
         finder.visit_stmt(statement);
     }
-    let mut calls: Vec<(usize, usize)> = finder
+    let mut calls: Vec<(usize, usize, bool)> = finder
         .calls
         .into_iter()
-        .filter(|(_, _, name)| api::is_robot_function(name) && !finder.bound.contains(name))
-        .map(|(start, end, _)| (start, end))
+        .filter(|call| api::is_robot_function(&call.name) && !finder.bound.contains(&call.name))
+        .map(|call| (call.name_start, call.insert_at, call.has_arguments))
         .collect();
     // Insert from the end so that earlier offsets stay valid.
-    calls.sort_unstable_by_key(|call| std::cmp::Reverse(call.0));
+    calls.sort_unstable_by_key(|call| std::cmp::Reverse(call.1));
     let newlines: Vec<usize> = source.match_indices('\n').map(|(at, _)| at).collect();
     let mut text = source.to_owned();
-    for (start, end) in calls {
-        let line = newlines.partition_point(|&at| at < start) + 1;
-        text.insert(end, ')');
-        text.insert_str(start, &format!("{MARKER}({line}, "));
+    for (name_start, insert_at, has_arguments) in calls {
+        let line = newlines.partition_point(|&at| at < name_start) + 1;
+        let separator = if has_arguments { ", " } else { "" };
+        text.insert_str(insert_at, &format!("{separator}{MARKER}={line}"));
     }
     text
 }
@@ -48,29 +49,32 @@ pub fn restore(line: &str) -> String {
     let mut out = String::with_capacity(line.len());
     let mut rest = line;
     while let Some(at) = rest.find(MARKER) {
-        out.push_str(&rest[..at]);
+        let before = &rest[..at];
+        out.push_str(before.strip_suffix(", ").unwrap_or(before));
+        // Skip `__mortar_line__=12`.
         let after = &rest[at + MARKER.len()..];
-        // `(12, move_to)` → `move_to`
-        match (after.find(", "), after.find(')')) {
-            (Some(comma), Some(close)) if after.starts_with('(') && comma < close => {
-                out.push_str(&after[comma + 2..close]);
-                rest = &after[close + 1..];
-            }
-            _ => {
-                out.push_str(MARKER);
-                rest = after;
-            }
-        }
+        let digits =
+            after.strip_prefix('=').map_or(0, |d| d.len() - d.trim_start_matches(|c: char| c.is_ascii_digit()).len());
+        rest = if digits > 0 { &after[1 + digits..] } else { after };
     }
     out.push_str(rest);
     out
 }
 
+/// A call of a function by its plain name.
+struct Call {
+    name: String,
+    /// Where the name starts (its line is the call's line).
+    name_start: usize,
+    /// Where the keyword goes: after the last argument, or inside empty parentheses.
+    insert_at: usize,
+    has_arguments: bool,
+}
+
 /// Collects calls by plain name and every name the script binds.
 #[derive(Default)]
 struct Finder {
-    /// (start, end) byte offsets of the callee name, and the name.
-    calls: Vec<(usize, usize, String)>,
+    calls: Vec<Call>,
     bound: HashSet<String>,
 }
 
@@ -104,8 +108,20 @@ impl<'a> Visitor<'a> for Finder {
         match expression {
             Expr::Call(call) => {
                 if let Expr::Name(name) = call.func.as_ref() {
-                    let (start, end) = (name.range.start().to_usize(), name.range.end().to_usize());
-                    self.calls.push((start, end, name.id.to_string()));
+                    let arguments = &call.arguments;
+                    let last = arguments
+                        .args
+                        .iter()
+                        .map(|a| a.range().end())
+                        .chain(arguments.keywords.iter().map(|k| k.range.end()))
+                        .max();
+                    let insert_at = last.unwrap_or(arguments.range.start() + TextSize::from(1)).to_usize();
+                    self.calls.push(Call {
+                        name: name.id.to_string(),
+                        name_start: name.range.start().to_usize(),
+                        insert_at,
+                        has_arguments: last.is_some(),
+                    });
                 }
             }
             Expr::Name(name) if name.ctx != ExprContext::Load => {

@@ -59,29 +59,17 @@ fn drive(
         progress = match progress {
             RunProgress::Complete(_) => return Ok(()),
             RunProgress::NameLookup(lookup) => {
-                let answer = if api::is_robot_function(&lookup.name) || lookup.name == lines::MARKER {
+                let answer = if api::is_robot_function(&lookup.name) {
                     NameLookupResult::Value(MontyObject::Function { name: lookup.name.clone(), docstring: None })
                 } else {
                     NameLookupResult::Undefined
                 };
                 lookup.resume(answer, PrintWriter::Callback(printer))?
             }
-            RunProgress::FunctionCall(call) if call.function_name == lines::MARKER => {
-                let result = match &call.args[..] {
-                    [MontyObject::Int(line), function] => {
-                        console::source_line(u32::try_from(*line).unwrap_or(0));
-                        ExtFunctionResult::Return(function.clone())
-                    }
-                    _ => ExtFunctionResult::Error(MontyException::new(
-                        ExcType::TypeError,
-                        Some(format!("{}() is the interpreter's own; do not call it", lines::MARKER)),
-                    )),
-                };
-                call.resume(result, PrintWriter::Callback(printer))?
-            }
             RunProgress::FunctionCall(call) => {
                 printer.flush();
-                let result = match api::call(&call.function_name, &call.args, &call.kwargs) {
+                let kwargs = take_line(&call.kwargs);
+                let result = match api::call(&call.function_name, &call.args, &kwargs) {
                     Ok(value) => ExtFunctionResult::Return(value),
                     Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
                     Err(CallError::Action(error)) => {
@@ -109,4 +97,15 @@ fn drive(
             }
         };
     }
+}
+
+/// The keyword arguments without the line marker; the marker's line goes to the host.
+fn take_line(kwargs: &[(MontyObject, MontyObject)]) -> Vec<(MontyObject, MontyObject)> {
+    let is_marker = |key: &MontyObject| matches!(key, MontyObject::String(k) if k == lines::MARKER);
+    for (key, value) in kwargs {
+        if let (true, MontyObject::Int(line)) = (is_marker(key), value) {
+            console::source_line(u32::try_from(*line).unwrap_or(0));
+        }
+    }
+    kwargs.iter().filter(|(key, _)| !is_marker(key)).cloned().collect()
 }
