@@ -82,7 +82,7 @@ pub fn robot_bodies(robot: &Robot, q: &Joints, world: &World) -> Vec<Body> {
         Body::capsule("forearm", frames.forearm_start, frames.wrist_centre, shrink(links.forearm_radius_m)),
         Body::capsule("wrist", frames.wrist_centre, frames.flange.translation, shrink(links.wrist_radius_m)),
     ];
-    let tool = robot.tool_transform(q);
+    let tool = robot.tool_at(&frames);
     bodies.extend(tool_bodies(robot, &tool, world));
     if let Some((index, pose)) = world.held_pose_at(&tool) {
         let half = world.pieces[index].half_extents() - Vec3::splat(SKIN_M);

@@ -42,7 +42,7 @@ pub fn gravity_torques(robot: &Robot, q: &Joints, payload_kg: f64) -> [f64; 6] {
     let frames = robot.frames(q);
     let [column, upper_arm, forearm, wrist] = robot.description.links.masses_kg;
     let [base, shoulder, elbow, ..] = frames.joint_origins;
-    let tool = robot.tool_transform(q).translation;
+    let tool = robot.tool_at(&frames).translation;
     // (mass, position, first joint it does not hang beyond): a mass moves with joints 1..=n.
     let masses = [
         (column, (base + shoulder) / 2.0, 1),

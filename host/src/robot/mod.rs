@@ -103,7 +103,13 @@ impl Robot {
 
     /// The tool centre point's transform (Z pointing out of the tool) for joints `q`.
     pub fn tool_transform(&self, q: &Joints) -> Transform {
-        let flange = self.frames(q).flange;
+        self.tool_at(&self.frames(q))
+    }
+
+    /// The tool centre point's transform for frames already computed (saves a second
+    /// forward kinematics where both are needed).
+    pub fn tool_at(&self, frames: &ArmFrames) -> Transform {
+        let flange = frames.flange;
         let tip = flange.translation + flange.rotation * Vec3::new(0.0, 0.0, self.description.tool.length_m);
         Transform::from_parts(tip, flange.rotation)
     }
