@@ -14,13 +14,19 @@ pub enum Action {
     MoveTo(Pose),
     MoveJoints(Pose),
     GoHome,
+    SlideTo(Pose),
+    LiftTo(Pose),
     CloseGripper,
     OpenGripper,
     TurnOnSuctionPump,
     TurnOffSuctionPump,
     CheckGripper,
+    IsHolding,
     NavigateTo(Position),
     FlyTo(Position),
+    TakeOff,
+    Land,
+    WaitForSignal,
 }
 
 impl Action {
@@ -33,6 +39,8 @@ impl Action {
             Action::MoveTo(_) => "move_to",
             Action::MoveJoints(_) => "move_joints",
             Action::GoHome => "go_home",
+            Action::SlideTo(_) => "slide_to",
+            Action::LiftTo(_) => "lift_to",
             Action::CloseGripper => "close_gripper",
             Action::OpenGripper => "open_gripper",
             Action::TurnOnSuctionPump => "turn_on_suction_pump",
@@ -40,6 +48,10 @@ impl Action {
             Action::CheckGripper => "check_gripper",
             Action::NavigateTo(_) => "navigate_to",
             Action::FlyTo(_) => "fly_to",
+            Action::IsHolding => "is_holding",
+            Action::TakeOff => "take_off",
+            Action::Land => "land",
+            Action::WaitForSignal => "wait_for_signal",
         }
     }
 
@@ -55,6 +67,7 @@ impl Action {
             Action::MoveTo(pose) | Action::MoveJoints(pose) => {
                 json!({ "object_position": pose.as_array() })
             }
+            Action::SlideTo(pose) | Action::LiftTo(pose) => json!({ "target": pose.as_array() }),
             Action::NavigateTo(p) | Action::FlyTo(p) => json!({ "area_position": p.as_array() }),
             _ => json!({}),
         }
@@ -65,6 +78,7 @@ impl Action {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ActionValue {
     Nothing,
+    Flag(bool),
     Position(Position),
     Pose(Pose),
 }

@@ -5,7 +5,7 @@ use monty_types::{ExcType, MontyException, MontyObject};
 
 use crate::convert;
 use crate::mortar::robot::types::ActionError;
-use crate::mortar::robot::{arm, effector, mobility, perception};
+use crate::mortar::robot::{arm, collaboration, effector, mobility, perception};
 
 /// What kind of value a parameter takes; decides the conversion and the error text.
 #[derive(Clone, Copy)]
@@ -29,6 +29,9 @@ const FUNCTIONS: &[Function] = &[
     Function { name: "move_to", params: &[("object_position", Kind::Pose)] },
     Function { name: "move_joints", params: &[("object_position", Kind::Pose)] },
     Function { name: "go_home", params: &[] },
+    Function { name: "slide_to", params: &[("target", Kind::Pose)] },
+    Function { name: "lift_to", params: &[("target", Kind::Pose)] },
+    Function { name: "is_holding", params: &[] },
     Function { name: "close_gripper", params: &[] },
     Function { name: "open_gripper", params: &[] },
     Function { name: "turn_on_suction_pump", params: &[] },
@@ -36,6 +39,9 @@ const FUNCTIONS: &[Function] = &[
     Function { name: "check_gripper", params: &[] },
     Function { name: "navigate_to", params: &[("area_position", Kind::Position)] },
     Function { name: "fly_to", params: &[("area_position", Kind::Position)] },
+    Function { name: "take_off", params: &[] },
+    Function { name: "land", params: &[] },
+    Function { name: "wait_for_signal", params: &[] },
 ];
 
 /// Whether `name` is a robot function.
@@ -138,6 +144,9 @@ fn dispatch(name: &str, args: &[Arg]) -> Result<MontyObject, ActionError> {
         ("move_to", [Arg::Pose(pose)]) => none(arm::move_to(*pose)),
         ("move_joints", [Arg::Pose(pose)]) => none(arm::move_joints(*pose)),
         ("go_home", []) => none(arm::go_home()),
+        ("slide_to", [Arg::Pose(pose)]) => none(arm::slide_to(*pose)),
+        ("lift_to", [Arg::Pose(pose)]) => none(arm::lift_to(*pose)),
+        ("is_holding", []) => Ok(MontyObject::Bool(perception::is_holding())),
         ("close_gripper", []) => none(effector::close_gripper()),
         ("open_gripper", []) => none(effector::open_gripper()),
         ("turn_on_suction_pump", []) => none(effector::turn_on_suction_pump()),
@@ -145,6 +154,9 @@ fn dispatch(name: &str, args: &[Arg]) -> Result<MontyObject, ActionError> {
         ("check_gripper", []) => none(effector::check_gripper()),
         ("navigate_to", [Arg::Position(position)]) => none(mobility::navigate_to(*position)),
         ("fly_to", [Arg::Position(position)]) => none(mobility::fly_to(*position)),
+        ("take_off", []) => none(mobility::take_off()),
+        ("land", []) => none(mobility::land()),
+        ("wait_for_signal", []) => none(collaboration::wait_for_signal()),
         _ => Err(ActionError::InvalidArgument(format!("{name}(): the interpreter has no binding for these arguments"))),
     }
 }

@@ -17,4 +17,12 @@ impl Host for ApiHost {
     fn go_home(&mut self) -> wasmtime::Result<Result<(), ActionError>> {
         self.perform_unit(Action::GoHome)
     }
+
+    fn slide_to(&mut self, target: Pose) -> wasmtime::Result<Result<(), ActionError>> {
+        self.perform_unit(Action::SlideTo(pose_from_wit(target)))
+    }
+
+    fn lift_to(&mut self, target: Pose) -> wasmtime::Result<Result<(), ActionError>> {
+        self.perform_unit(Action::LiftTo(pose_from_wit(target)))
+    }
 }

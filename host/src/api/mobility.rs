@@ -13,4 +13,12 @@ impl Host for ApiHost {
     fn fly_to(&mut self, area_position: Position) -> wasmtime::Result<Result<(), ActionError>> {
         self.perform_unit(Action::FlyTo(position_from_wit(area_position)))
     }
+
+    fn take_off(&mut self) -> wasmtime::Result<Result<(), ActionError>> {
+        self.perform_unit(Action::TakeOff)
+    }
+
+    fn land(&mut self) -> wasmtime::Result<Result<(), ActionError>> {
+        self.perform_unit(Action::Land)
+    }
 }

@@ -2,6 +2,7 @@
 //! translates WIT values to [`Action`]s and back and delegates to the work cell.
 
 mod arm;
+mod collaboration;
 mod console;
 mod effector;
 mod mobility;

@@ -31,6 +31,10 @@ impl Host for ApiHost {
         let result = self.perform(Action::GetPlacePosition { order: assembly_order, object: object_name })?;
         Ok(result.and_then(as_pose))
     }
+
+    fn is_holding(&mut self) -> wasmtime::Result<bool> {
+        Ok(matches!(self.perform(Action::IsHolding)?, Ok(ActionValue::Flag(true))))
+    }
 }
 
 fn as_pose(value: ActionValue) -> Result<Pose, ActionError> {

@@ -5,11 +5,12 @@
 pub mod trace;
 
 use crate::action::{Action, ActionError, ActionErrorKind, ActionValue};
-use crate::geometry::{Pose, wrap_angle};
+use crate::geometry::{Pose, Position, Vec3, wrap_angle};
 use crate::policy;
-use crate::robot::{EffectorKind, Plan, Robot, RobotType, energy};
-use crate::sim::World;
-use crate::task::Task;
+use crate::robot::base::{PathError, plan_path};
+use crate::robot::{ContactMode, EffectorKind, Plan, Robot, energy};
+use crate::sim::{FLOOR, World};
+use crate::task::{PersonStep, Task};
 use trace::{Effect, TraceEntry};
 
 /// How long the world runs on after the program, to see whether the structure stands.
@@ -42,11 +43,20 @@ pub struct Drift {
     pub rotation_deg: f64,
 }
 
+/// The person of a collaborative task: their zone and the steps they have left.
+struct Person {
+    zone_center: Vec3,
+    zone_half: Vec3,
+    steps: Vec<PersonStep>,
+    done: usize,
+}
+
 /// Robot, world, simulated clock and trace of one run.
 pub struct Cell {
     pub robot: Robot,
     pub world: World,
     targets: Vec<(i64, String, Pose)>,
+    person: Option<Person>,
     clock_s: f64,
     trace: Vec<TraceEntry>,
     drift: Option<Vec<Drift>>,
@@ -56,10 +66,17 @@ impl Cell {
     /// A fresh cell laid out as the task says.
     pub fn new(task: &Task) -> Self {
         let targets = task.file.targets.iter().map(|t| (t.order, t.object.clone(), Pose::from_array(t.pose))).collect();
+        let person = task.file.collaboration.as_ref().map(|c| Person {
+            zone_center: Vec3::from(c.zone_center),
+            zone_half: Vec3::from(c.zone_size) / 2.0,
+            steps: c.steps.clone(),
+            done: 0,
+        });
         Self {
             robot: Robot::new(task.robot.clone()),
             world: World::from_task(&task.file),
             targets,
+            person,
             clock_s: 0.0,
             trace: Vec::new(),
             drift: None,
@@ -103,13 +120,15 @@ impl Cell {
     pub fn perform(&mut self, action: Action, line: Option<u32>) -> Result<ActionValue, ActionError> {
         let start_s = self.clock_s;
         let tool_before = self.robot.tool_pose();
+        let power_before = self.standing_power_w();
         let result = self.execute(&action);
         let (outcome, value, duration_s, work_j, effect) = match result {
             Ok(done) => (Ok(()), Ok(done.value), done.duration_s, done.work_j, done.effect),
             Err(error) => (Err(error.clone()), Err(error), 0.0, 0.0, None),
         };
         self.clock_s += duration_s;
-        let energy_j = work_j + energy::idle_energy_j(&self.robot, duration_s);
+        // A take-off hovers from its start, a landing until its end: the higher power counts.
+        let energy_j = work_j + power_before.max(self.standing_power_w()) * duration_s;
         let tool_after = self.robot.tool_pose();
         self.trace.push(TraceEntry {
             line,
@@ -135,18 +154,25 @@ impl Cell {
             Action::GetPlacePosition { order, object } => self.place_position(*order, object),
             Action::MoveTo(target) => {
                 check_pose(target)?;
-                let plan = self.robot.plan_linear(target)?;
-                self.execute_plan(plan)
+                let plan = self.robot.plan_linear("move_to", target, None)?;
+                self.execute_plan(plan, &[])
             }
             Action::MoveJoints(target) => {
                 check_pose(target)?;
                 let plan = self.robot.plan_joints_to(target)?;
-                self.execute_plan(plan)
+                self.execute_plan(plan, &[])
             }
             Action::GoHome => {
-                let plan = self.robot.plan_joints(self.robot.home_joints())?;
-                self.execute_plan(plan)
+                let plan = self.robot.plan_home()?;
+                self.execute_plan(plan, &[])
             }
+            Action::SlideTo(target) | Action::LiftTo(target) => {
+                check_pose(target)?;
+                let mode = if matches!(action, Action::SlideTo(_)) { ContactMode::Slide } else { ContactMode::Lift };
+                let plan = self.robot.plan_contact(mode, target)?;
+                self.execute_plan(plan, &[])
+            }
+            Action::IsHolding => Ok(Done::value(ActionValue::Flag(self.world.held().is_some()))),
             Action::CloseGripper => {
                 self.require_effector(action, EffectorKind::Gripper)?;
                 self.grasp(action)
@@ -168,9 +194,143 @@ impl Cell {
                 self.robot.suction_on = false;
                 Ok(self.release())
             }
-            Action::NavigateTo(_) => self.require_robot(action, RobotType::MobileManipulator),
-            Action::FlyTo(_) => self.require_robot(action, RobotType::Uav),
+            Action::NavigateTo(goal) => self.navigate(goal),
+            Action::FlyTo(target) => self.fly(target),
+            Action::TakeOff => self.take_off(),
+            Action::Land => self.land(),
+            Action::WaitForSignal => self.wait_for_signal(),
         }
+    }
+
+    /// What the robot draws now while standing or hovering, watts.
+    fn standing_power_w(&self) -> f64 {
+        energy::standing_power_w(&self.robot, self.world.held().map_or(0.0, |piece| piece.mass_kg))
+    }
+
+    /// Drives the base around the scene to stand at `goal`.
+    fn navigate(&mut self, goal: &Position) -> Result<Done, ActionError> {
+        goal.check_finite().map_err(ActionError::invalid_argument)?;
+        let Some(base) = self.robot.description.base.clone() else {
+            return Err(self.robot.not_a("mobile manipulator", "navigate_to"));
+        };
+        let start = [self.robot.base.x, self.robot.base.y];
+        let half = base.footprint_m.map(|v| v / 2.0);
+        let obstacles = self.world.footprints_below(base.height_m);
+        let unreachable = |message: String| ActionError::new(ActionErrorKind::Unreachable, message);
+        let legs = plan_path(start, [goal.x, goal.y], half, base.clearance_m, base.grid_m, &obstacles).map_err(
+            |error| match error {
+                PathError::GoalBlocked(name) => unreachable(format!(
+                    "the base cannot stand at [{:.3}, {:.3}]: it would come within {} m of {name}",
+                    goal.x, goal.y, base.clearance_m
+                )),
+                PathError::StartBlocked(name) => ActionError::new(
+                    ActionErrorKind::Collision,
+                    format!("the base stands against {name} and cannot move away from it"),
+                ),
+                PathError::NoPath => unreachable(format!(
+                    "no collision-free way for the base from [{:.3}, {:.3}] to [{:.3}, {:.3}]",
+                    start[0], start[1], goal.x, goal.y
+                )),
+            },
+        )?;
+        let loaded = self.world.held().is_some();
+        let plan = self.robot.plan_drive(&legs, loaded).ok_or_else(|| self.robot.not_a("wheeled base", "navigate_to"))?;
+        self.execute_plan(plan, &legs)
+    }
+
+    /// The UAV's flight part, or a refusal naming the robot type.
+    fn require_flight(&self, function: &str) -> Result<crate::robot::flight::FlightSection, ActionError> {
+        self.robot.description.flight.clone().ok_or_else(|| self.robot.not_a("UAV", function))
+    }
+
+    /// Flies the UAV's tool centre point to `target` in a straight line.
+    fn fly(&mut self, target: &Position) -> Result<Done, ActionError> {
+        target.check_finite().map_err(ActionError::invalid_argument)?;
+        self.require_flight("fly_to")?;
+        if !self.robot.airborne {
+            return Err(ActionError::new(
+                ActionErrorKind::NotSupported,
+                "fly_to() needs the UAV in the air; call take_off() first",
+            ));
+        }
+        let plan = self.robot.plan_flight("fly_to", self.robot.body_for_tool(target.to_vec()))?;
+        self.execute_plan(plan, &[])
+    }
+
+    fn take_off(&mut self) -> Result<Done, ActionError> {
+        let flight = self.require_flight("take_off")?;
+        if self.robot.airborne {
+            return Err(ActionError::new(ActionErrorKind::NotSupported, "take_off(): the UAV is already flying"));
+        }
+        let ground = self.robot.base.z - flight.landed_centre_height_m();
+        let tool = self.robot.tool_transform().translation;
+        let body = self.robot.body_for_tool(Vec3::new(tool.x, tool.y, ground + flight.take_off_height_m));
+        let plan = self.robot.plan_flight("take_off", body)?;
+        let done = self.execute_plan(plan, &[])?;
+        self.robot.airborne = true;
+        Ok(done)
+    }
+
+    fn land(&mut self) -> Result<Done, ActionError> {
+        let flight = self.require_flight("land")?;
+        if !self.robot.airborne {
+            return Err(ActionError::new(ActionErrorKind::NotSupported, "land(): the UAV is not flying"));
+        }
+        if let Some(piece) = self.world.held() {
+            return Err(ActionError::new(
+                ActionErrorKind::NotSupported,
+                format!("land(): the UAV holds {}; release it before landing", piece.name),
+            ));
+        }
+        let body = self.robot.base;
+        let half = [flight.body_size_m[0] / 2.0, flight.body_size_m[1] / 2.0];
+        let (surface, name) = self.world.surface_below(body.x, body.y, half, body.z);
+        if name != FLOOR {
+            return Err(ActionError::new(
+                ActionErrorKind::Unreachable,
+                format!("land(): below the UAV is {name} (top at {surface:.3} m), not free floor; fly over free floor first"),
+            ));
+        }
+        let plan = self.robot.plan_flight("land", Vec3::new(body.x, body.y, surface + flight.landed_centre_height_m()))?;
+        let done = self.execute_plan(plan, &[])?;
+        self.robot.airborne = false;
+        Ok(done)
+    }
+
+    /// Hands over to the person for their next step and waits for their signal.
+    fn wait_for_signal(&mut self) -> Result<Done, ActionError> {
+        let not_supported = |message: String| ActionError::new(ActionErrorKind::NotSupported, message);
+        let Some(person) = &self.person else {
+            return Err(not_supported("wait_for_signal(): no person works in this task's cell".into()));
+        };
+        let Some(step) = person.steps.get(person.done).cloned() else {
+            return Err(not_supported(format!(
+                "wait_for_signal(): the person has done all {} of their steps; no signal will come",
+                person.steps.len()
+            )));
+        };
+        let bodies = policy::collision::robot_bodies(&self.robot, &self.robot.configuration(), &self.world);
+        if let Some(part) = policy::collision::inside_box(&bodies, person.zone_center, person.zone_half) {
+            return Err(ActionError::new(
+                ActionErrorKind::Collision,
+                format!(
+                    "the {part} is inside the person's zone; they do not start their step while the robot is there: move out of the zone first"
+                ),
+            ));
+        }
+        let mut placed = Vec::new();
+        for name in &step.places {
+            let index = self.world.piece_index(name)?;
+            if let Some((_, _, pose)) = self.targets.iter().find(|(_, object, _)| object == name) {
+                self.world.set_down(index, pose);
+                placed.push(name.clone());
+            }
+        }
+        if let Some(person) = &mut self.person {
+            person.done += 1;
+        }
+        let effect = Effect::Signalled { step: self.person.as_ref().map_or(0, |p| p.done), placed };
+        Ok(Done { effect: Some(effect), ..Done::took(step.duration_s) })
     }
 
     /// The grasp pose a piece must be released at to end at its target.
@@ -192,13 +352,14 @@ impl Cell {
         }
     }
 
-    /// Checks the plan against the scene, then moves the robot and what it holds.
-    fn execute_plan(&mut self, plan: Plan) -> Result<Done, ActionError> {
+    /// Checks the plan against the scene, then moves the robot and what it holds. `legs`
+    /// are the base's corner points when it drives.
+    fn execute_plan(&mut self, plan: Plan, legs: &[[f64; 2]]) -> Result<Done, ActionError> {
         policy::check_plan(&self.robot, &plan, &self.world)?;
         let payload = self.world.held().map_or(0.0, |piece| piece.mass_kg);
-        let work_j = energy::motion_work_j(&self.robot, &plan.waypoints, payload);
-        self.robot.joints = plan.end();
-        self.world.carry(&self.robot.tool_transform(&self.robot.joints));
+        let work_j = energy::motion_work_j(&self.robot, &plan.waypoints, payload, legs);
+        self.robot.apply(&plan);
+        self.world.carry(&self.robot.tool_transform());
         Ok(Done { work_j, ..Done::took(plan.duration_s) })
     }
 
@@ -249,7 +410,7 @@ impl Cell {
                 spec.opening_width_m * 1000.0
             )));
         }
-        let payload = self.robot.description.robot.payload_kg;
+        let payload = self.robot.payload_limit_kg();
         if piece.mass_kg + spec.mass_kg > payload {
             return Err(ActionError::new(
                 ActionErrorKind::LimitExceeded,
@@ -264,14 +425,14 @@ impl Cell {
             _ => self.robot.suction_on = true,
         }
         let object = piece.name.clone();
-        self.world.attach(index, &self.robot.tool_transform(&self.robot.joints));
+        self.world.attach(index, &self.robot.tool_transform());
         Ok(Done { effect: Some(Effect::Grasped { object }), ..Done::took(self.actuation_time()) })
     }
 
     /// Lets go of the held piece, if any; the world settles.
     fn release(&mut self) -> Done {
         let effect = match self.world.release() {
-            Some(object) => Effect::Released { object },
+            Some((object, settled_m)) => Effect::Released { object, settled_mm: settled_m * 1000.0 },
             None => Effect::Opened,
         };
         Done { effect: Some(effect), ..Done::took(self.actuation_time()) }
@@ -293,23 +454,6 @@ impl Cell {
                 effector_word(has)
             ),
         ))
-    }
-
-    /// Base and flight motion: refused with the robot type unless the robot has it.
-    fn require_robot(&self, action: &Action, needed: RobotType) -> Result<Done, ActionError> {
-        let has = self.robot.robot_type();
-        let message = if has == needed {
-            format!("{}() is not available for {} in this version of mortar", action.name(), has.describe())
-        } else {
-            format!(
-                "{}() needs {}; this task's robot {} is {}",
-                action.name(),
-                needed.describe(),
-                self.robot.name(),
-                has.describe()
-            )
-        };
-        Err(ActionError::new(ActionErrorKind::NotSupported, message))
     }
 }
 

@@ -11,8 +11,12 @@ use crate::geometry::Pose;
 #[serde(rename_all = "snake_case")]
 pub enum Effect {
     Grasped { object: String },
-    Released { object: String },
+    /// The piece was let go; `settled_mm` is how far it moved while the world settled
+    /// (it fell, slid or tipped if that is more than a fraction of a millimetre).
+    Released { object: String, settled_mm: f64 },
     Opened,
+    /// The person did their step `step` (1-based), placing these pieces.
+    Signalled { step: usize, placed: Vec<String> },
 }
 
 /// One call in the trace.
@@ -35,9 +39,26 @@ pub struct TraceEntry {
 }
 
 impl TraceEntry {
-    /// Whether this is a motion of the tool that happened.
+    /// Whether this is a motion of the robot that happened.
     pub fn is_motion(&self) -> bool {
-        self.outcome.is_ok() && matches!(self.action, Action::MoveTo(_) | Action::MoveJoints(_) | Action::GoHome)
+        self.outcome.is_ok()
+            && matches!(
+                self.action,
+                Action::MoveTo(_)
+                    | Action::MoveJoints(_)
+                    | Action::GoHome
+                    | Action::SlideTo(_)
+                    | Action::LiftTo(_)
+                    | Action::NavigateTo(_)
+                    | Action::FlyTo(_)
+                    | Action::TakeOff
+                    | Action::Land
+            )
+    }
+
+    /// Whether this motion keeps the tool on a straight line.
+    pub fn is_straight(&self) -> bool {
+        matches!(self.action, Action::MoveTo(_) | Action::SlideTo(_) | Action::LiftTo(_) | Action::FlyTo(_))
     }
 }
 

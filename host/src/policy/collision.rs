@@ -7,8 +7,7 @@ use rapier3d_f64::parry::query::intersection_test;
 use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
 
 use crate::geometry::{Transform, Vec3};
-use crate::robot::kinematics::Joints;
-use crate::robot::{EffectorKind, Robot};
+use crate::robot::{Configuration, EffectorKind, Robot};
 use crate::sim::World;
 
 /// Robot shapes are shrunk by this much, metres, so that resting contact (a brick set
@@ -20,6 +19,11 @@ pub const SKIN_M: f64 = 0.002;
 const JAW_TIP_BEYOND_TCP_M: f64 = 0.02;
 /// Thickness of the gripper's palm, metres.
 const PALM_THICKNESS_M: f64 = 0.04;
+
+/// The arm's turning column, standing on the floor or on the base's deck.
+const ARM_COLUMN: &str = "robot base";
+/// A mobile manipulator's wheeled platform.
+const BASE: &str = "mobile base";
 
 /// One solid body with a name for messages.
 pub struct Body {
@@ -63,26 +67,45 @@ pub fn scene(world: &World) -> Vec<Body> {
     fixtures.chain(pieces).collect()
 }
 
-/// The robot's bodies at joints `q`, with the held piece where the tool carries it.
-pub fn robot_bodies(robot: &Robot, q: &Joints, world: &World) -> Vec<Body> {
-    let frames = robot.frames(q);
-    let links = &robot.description.links;
-    let [_, shoulder, elbow, ..] = frames.joint_origins;
-    let base = Vec3::from(robot.description.robot.base);
+/// The robot's bodies in `config`, with the held piece where the tool carries it.
+pub fn robot_bodies(robot: &Robot, config: &Configuration, world: &World) -> Vec<Body> {
     let shrink = |r: f64| (r - SKIN_M).max(0.001);
-    let mut bodies = vec![
-        Body::capsule(
-            "robot base",
-            base + Vec3::new(0.0, 0.0, links.base_radius_m + 0.05),
-            Vec3::new(base.x, base.y, shoulder.z),
-            shrink(links.base_radius_m),
-        ),
-        Body::capsule("upper arm", shoulder, elbow, shrink(links.upper_arm_radius_m)),
-        Body::capsule("forearm", elbow, frames.forearm_start, shrink(links.forearm_radius_m)),
-        Body::capsule("forearm", frames.forearm_start, frames.wrist_centre, shrink(links.forearm_radius_m)),
-        Body::capsule("wrist", frames.wrist_centre, frames.flange.translation, shrink(links.wrist_radius_m)),
-    ];
-    let tool = robot.tool_at(&frames);
+    let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
+    let base = config.base;
+    let mut bodies = Vec::new();
+    if let Some(platform) = &robot.description.base {
+        let [x, y] = platform.footprint_m;
+        let deck = platform.height_m;
+        bodies.push(Body::cuboid(
+            BASE,
+            Transform::from_translation(Vec3::new(base.x, base.y, base.z - deck / 2.0)),
+            shrunk(Vec3::new(x / 2.0, y / 2.0, deck / 2.0)),
+        ));
+    }
+    if let Some(flight) = &robot.description.flight {
+        let [x, y, z] = flight.body_size_m;
+        bodies.push(Body::cuboid("airframe", Transform::from_translation(base), shrunk(Vec3::new(x, y, z) / 2.0)));
+    }
+    let tool = match (robot.frames(config), &robot.description.arm) {
+        (Some(frames), Some(arm)) => {
+            let links = &arm.links;
+            let [_, shoulder, elbow, ..] = frames.joint_origins;
+            bodies.extend([
+                Body::capsule(
+                    ARM_COLUMN,
+                    base + Vec3::new(0.0, 0.0, links.base_radius_m + 0.05),
+                    Vec3::new(base.x, base.y, shoulder.z),
+                    shrink(links.base_radius_m),
+                ),
+                Body::capsule("upper arm", shoulder, elbow, shrink(links.upper_arm_radius_m)),
+                Body::capsule("forearm", elbow, frames.forearm_start, shrink(links.forearm_radius_m)),
+                Body::capsule("forearm", frames.forearm_start, frames.wrist_centre, shrink(links.forearm_radius_m)),
+                Body::capsule("wrist", frames.wrist_centre, frames.flange.translation, shrink(links.wrist_radius_m)),
+            ]);
+            robot.tool_at(&frames)
+        }
+        _ => robot.tool_transform_at(config),
+    };
     bodies.extend(tool_bodies(robot, &tool, world));
     if let Some((index, pose)) = world.held_pose_at(&tool) {
         let half = world.pieces[index].half_extents() - Vec3::splat(SKIN_M);
@@ -128,12 +151,18 @@ fn tool_bodies(robot: &Robot, tool: &Transform, world: &World) -> Vec<Body> {
     }
 }
 
+/// The first robot body that reaches into the box at `center` with half extents `half`.
+pub fn inside_box(robot_bodies: &[Body], center: Vec3, half: Vec3) -> Option<String> {
+    let zone = Body::cuboid("zone", Transform::from_translation(center), half);
+    robot_bodies.iter().find(|part| part.touches(&zone)).map(|part| part.name.clone())
+}
+
 /// The first pair of robot and scene bodies that overlap, by name.
 pub fn first_contact(robot_bodies: &[Body], scene: &[Body]) -> Option<(String, String)> {
     for part in robot_bodies {
         for body in scene {
-            // The robot's column stands on the floor.
-            if part.name == "robot base" && body.name == "floor" {
+            // The robot's column and its wheeled base stand on the floor.
+            if (part.name == ARM_COLUMN || part.name == BASE) && body.name == "floor" {
                 continue;
             }
             if part.touches(body) {

@@ -17,14 +17,14 @@ use crate::task::Workspace;
 pub fn check_plan(robot: &Robot, plan: &Plan, world: &World) -> Result<(), ActionError> {
     let scene = collision::scene(world);
     let last = plan.waypoints.len().saturating_sub(1).max(1);
-    for (i, q) in plan.waypoints.iter().enumerate().skip(1) {
+    for (i, config) in plan.waypoints.iter().enumerate().skip(1) {
         let fraction = i as f64 * 100.0 / last as f64;
         if let Some(workspace) = &world.workspace {
-            check_workspace(&robot.tool_pose_at(q), workspace, fraction)?;
+            check_workspace(&robot.tool_pose_at(config), workspace, fraction)?;
         }
-        let bodies = collision::robot_bodies(robot, q, world);
+        let bodies = collision::robot_bodies(robot, config, world);
         if let Some((part, obstacle)) = collision::first_contact(&bodies, &scene) {
-            let tool = robot.tool_pose_at(q);
+            let tool = robot.tool_pose_at(config);
             return Err(ActionError::new(
                 ActionErrorKind::Collision,
                 format!(

@@ -1,13 +1,15 @@
-//! Robot description files (robots/*.toml): the robot type, the kinematic model, the
-//! joint limits, the tool, the motion settings and the energy model, as data.
+//! Robot description files (robots/*.toml): the robot type, the arm (its URDF chain,
+//! limits, collision links and motion settings), the wheeled base or the flight model,
+//! the tool and the energy model, as data.
 
 use std::path::Path;
 
 use serde::Deserialize;
 
 use crate::load::{self, LoadError};
-use crate::robot::kinematics::OpwParameters;
-use crate::robot::urdf::UrdfChain;
+use crate::robot::arm::{Arm, ArmFile};
+use crate::robot::base::BaseSection;
+use crate::robot::flight::FlightSection;
 
 /// The three robot types of the task set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
@@ -34,7 +36,7 @@ impl RobotType {
     }
 }
 
-/// The tool at the end of the arm.
+/// The tool at the end of the arm (or under the drone).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum EffectorKind {
@@ -42,26 +44,25 @@ pub enum EffectorKind {
     Suction,
 }
 
-/// A robot file as written: the URDF it names holds the chain and the joint limits.
+/// A robot file as written.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RobotFile {
     robot: RobotSection,
-    kinematics: OpwParameters,
-    links: LinkSection,
-    motion: MotionSection,
+    arm: Option<ArmFile>,
+    base: Option<BaseSection>,
+    flight: Option<FlightSection>,
     energy: EnergySection,
 }
 
-/// A robot: the robot file with the chain and joint limits of its URDF.
+/// A robot, loaded and checked: which parts it has follows from its type (an arm for
+/// the fixed arm, an arm and a base for the mobile manipulator, flight for the UAV).
 #[derive(Clone, Debug)]
 pub struct RobotDescription {
     pub robot: RobotSection,
-    pub kinematics: OpwParameters,
-    pub chain: UrdfChain,
-    pub joints: Vec<JointLimits>,
-    pub links: LinkSection,
-    pub motion: MotionSection,
+    pub arm: Option<Arm>,
+    pub base: Option<BaseSection>,
+    pub flight: Option<FlightSection>,
     pub tool: ToolSection,
     pub energy: EnergySection,
 }
@@ -72,60 +73,16 @@ pub struct RobotSection {
     pub name: String,
     #[serde(rename = "type")]
     pub robot_type: RobotType,
-    /// The URDF with the kinematic chain and the joint limits, relative to this file.
-    pub urdf: String,
-    /// The URDF link at the flange (Z out of the tool mounting face).
-    pub flange_link: String,
     /// The tool file fitted by default, relative to this file.
     pub tool: String,
-    /// Base position in the world frame, metres (the base is not rotated).
+    /// Where the robot starts, metres, world frame: the arm's base for a fixed arm, the
+    /// arm's mount on the deck for a mobile manipulator (the base's centre below it),
+    /// the landing spot on the floor for a UAV. Bases are not rotated.
     pub base: [f64; 3],
-    /// Home joint values, degrees.
-    pub home_joints_deg: [f64; 6],
-    /// Heaviest payload, kilograms.
+    /// Heaviest payload including the tool, kilograms.
     pub payload_kg: f64,
     /// The robot's volumetric size Vr (its bounding box at home), m³, for construction efficiency.
     pub volume_m3: f64,
-}
-
-/// Limits of one joint: position and speed from the URDF, acceleration from the robot file.
-#[derive(Clone, Debug)]
-pub struct JointLimits {
-    pub name: String,
-    pub min_deg: f64,
-    pub max_deg: f64,
-    pub max_speed_deg_s: f64,
-    pub max_accel_deg_s2: f64,
-}
-
-/// The collision model of the arm: a capsule per link and a cylinder for the base.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LinkSection {
-    pub base_radius_m: f64,
-    pub upper_arm_radius_m: f64,
-    pub forearm_radius_m: f64,
-    pub wrist_radius_m: f64,
-    /// Masses of the base-turning column, upper arm, forearm and wrist, kg (for gravity torques).
-    pub masses_kg: [f64; 4],
-}
-
-/// How fast programs move the arm.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MotionSection {
-    /// Fraction of each joint's maximum speed and acceleration used (like MoveIt's scaling).
-    pub speed_scaling: f64,
-    /// Each joint's largest acceleration, degrees/s² (URDF does not hold it).
-    pub joint_accel_deg_s2: [f64; 6],
-    /// Tool speed of straight-line moves, m/s.
-    pub linear_speed_m_s: f64,
-    /// Tool acceleration of straight-line moves, m/s².
-    pub linear_accel_m_s2: f64,
-    /// Rotation speed of the tool on straight-line moves, rad/s.
-    pub angular_speed_rad_s: f64,
-    /// Largest step between checked points of a motion, metres of tool travel.
-    pub check_step_m: f64,
 }
 
 /// The tool on the flange: a file of its own in robots/tools/, so that one arm can carry
@@ -179,14 +136,15 @@ impl ToolSection {
     }
 }
 
-/// The documented energy model: idle power plus gravity-load mechanical work through
-/// the drives' efficiency (see [`crate::metrics::energy`]).
+/// The documented energy model (see [`crate::robot::energy`]).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnergySection {
-    /// Controller, brakes released, drives holding: watts, all the time the robot works.
+    /// Controller and electronics (and for an arm, the drives holding it): watts, all
+    /// the time the robot works.
     pub idle_power_w: f64,
-    /// Fraction of electrical power that becomes mechanical work.
+    /// Fraction of electrical power that becomes mechanical work (joint and wheel
+    /// drives, or the UAV's motors and propellers).
     pub drive_efficiency: f64,
 }
 
@@ -194,93 +152,71 @@ impl RobotDescription {
     /// Loads and validates a robot file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let file: RobotFile = load::toml_file(path)?;
-        let urdf_path = path.parent().unwrap_or(Path::new(".")).join(&file.robot.urdf);
-        let chain = UrdfChain::load(&urdf_path, &file.robot.flange_link)?;
-        let tool = ToolSection::load(&path.parent().unwrap_or(Path::new(".")).join(&file.robot.tool))?;
+        let folder = path.parent().unwrap_or(Path::new("."));
+        let tool = ToolSection::load(&folder.join(&file.robot.tool))?;
         let invalid =
             |(field, problem): (String, String)| LoadError::Invalid { path: path.to_path_buf(), field, problem };
-        let joints = joint_limits(&chain, &file.motion.joint_accel_deg_s2)
-            .map_err(|(field, problem)| LoadError::Invalid { path: urdf_path.clone(), field, problem })?;
+        let arm = match file.arm {
+            Some(arm) => Some(Arm::load(arm, path)?),
+            None => None,
+        };
         let description = RobotDescription {
             robot: file.robot,
-            kinematics: file.kinematics,
-            chain,
-            joints,
-            links: file.links,
-            motion: file.motion,
+            arm,
+            base: file.base,
+            flight: file.flight,
             tool,
             energy: file.energy,
         };
         description.validate().map_err(invalid)?;
-        description.check_kinematics_match_the_chain().map_err(invalid)?;
         Ok(description)
     }
 
-    /// The OPW parameters must describe the same arm as the URDF chain: their flange
-    /// poses are compared over a spread of joint values.
-    fn check_kinematics_match_the_chain(&self) -> Result<(), (String, String)> {
-        const SAMPLES: [[f64; 6]; 4] = [
-            [0.0; 6],
-            [0.4, -0.3, 0.5, 1.0, -0.8, 2.0],
-            [-1.2, 0.6, -1.1, -2.5, 1.3, -0.7],
-            [2.0, 0.2, 0.9, 0.3, 0.4, 5.0],
-        ];
-        for q in SAMPLES {
-            let opw = self.kinematics.forward(&q);
-            let urdf = self.chain.forward(&q);
-            let apart = (opw.translation - urdf.translation).length();
-            let turned = opw.rotation.angle_between(urdf.rotation);
-            if apart > 1e-6 || turned > 1e-4 {
-                return Err((
-                    "kinematics".into(),
-                    format!(
-                        "the OPW parameters do not describe the URDF's chain: at joints {q:?} rad their flanges are {:.1} mm and {:.2}° apart",
-                        apart * 1000.0,
-                        turned.to_degrees()
-                    ),
-                ));
-            }
-        }
-        Ok(())
-    }
-
     fn validate(&self) -> Result<(), (String, String)> {
-        for (i, joint) in self.joints.iter().enumerate() {
-            positive(&format!("motion.joint_accel_deg_s2[{i}]"), joint.max_accel_deg_s2)?;
-            let home = self.robot.home_joints_deg[i];
-            if !(joint.min_deg..=joint.max_deg).contains(&home) {
-                return Err((format!("robot.home_joints_deg[{i}]"), format!("{home}° is outside the joint's limits")));
+        let robot_type = self.robot.robot_type;
+        let parts = [("arm", self.arm.is_some()), ("base", self.base.is_some()), ("flight", self.flight.is_some())];
+        let needed: &[&str] = match robot_type {
+            RobotType::FixedArm => &["arm"],
+            RobotType::MobileManipulator => &["arm", "base"],
+            RobotType::Uav => &["flight"],
+        };
+        for (part, present) in parts {
+            match (needed.contains(&part), present) {
+                (true, false) => return Err((part.into(), format!("is missing: {} needs it", robot_type.describe()))),
+                (false, true) => return Err((part.into(), format!("does not belong to {}", robot_type.describe()))),
+                _ => {}
             }
         }
         for (field, value) in [
             ("robot.payload_kg", self.robot.payload_kg),
             ("robot.volume_m3", self.robot.volume_m3),
-            ("motion.speed_scaling", self.motion.speed_scaling),
-            ("motion.linear_speed_m_s", self.motion.linear_speed_m_s),
-            ("motion.linear_accel_m_s2", self.motion.linear_accel_m_s2),
-            ("motion.angular_speed_rad_s", self.motion.angular_speed_rad_s),
-            ("motion.check_step_m", self.motion.check_step_m),
             ("energy.drive_efficiency", self.energy.drive_efficiency),
         ] {
             positive(field, value)?;
         }
-        for (field, value) in [
-            ("motion.speed_scaling", self.motion.speed_scaling),
-            ("energy.drive_efficiency", self.energy.drive_efficiency),
-        ] {
-            if value > 1.0 {
-                return Err((field.into(), format!("is a fraction and must be at most 1, got {value}")));
-            }
-        }
+        fraction("energy.drive_efficiency", self.energy.drive_efficiency)?;
         non_negative("energy.idle_power_w", self.energy.idle_power_w)?;
         if !self.robot.base.iter().all(|v| v.is_finite()) {
             return Err(("robot.base".into(), "must be finite numbers".into()));
+        }
+        if let Some(base) = &self.base {
+            base.validate()?;
+        }
+        if let Some(flight) = &self.flight {
+            flight.validate()?;
+            let lift = flight.payload_limit_kg();
+            if self.robot.payload_kg > lift + 1e-9 {
+                return Err((
+                    "robot.payload_kg".into(),
+                    format!("{} kg is more than the thrust can lift with its control margin: {lift:.3} kg", self.robot.payload_kg),
+                ));
+            }
         }
         Ok(())
     }
 }
 
-fn non_negative(field: &str, value: f64) -> Result<(), (String, String)> {
+pub(crate) fn non_negative(field: &str, value: f64) -> Result<(), (String, String)> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
@@ -288,7 +224,7 @@ fn non_negative(field: &str, value: f64) -> Result<(), (String, String)> {
     }
 }
 
-fn positive(field: &str, value: f64) -> Result<(), (String, String)> {
+pub(crate) fn positive(field: &str, value: f64) -> Result<(), (String, String)> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -296,28 +232,9 @@ fn positive(field: &str, value: f64) -> Result<(), (String, String)> {
     }
 }
 
-/// The six revolute joints' limits from the URDF chain, with the robot file's accelerations.
-fn joint_limits(chain: &UrdfChain, accelerations: &[f64; 6]) -> Result<Vec<JointLimits>, (String, String)> {
-    let joints: Vec<JointLimits> = chain
-        .revolute()
-        .zip(accelerations)
-        .filter_map(|(joint, accel)| {
-            let (lower, upper, velocity) = joint.limits?;
-            Some(JointLimits {
-                name: joint.name.replace('_', " "),
-                min_deg: lower.to_degrees(),
-                max_deg: upper.to_degrees(),
-                max_speed_deg_s: velocity.to_degrees(),
-                max_accel_deg_s2: *accel,
-            })
-        })
-        .collect();
-    let revolute = chain.revolute().count();
-    if revolute != 6 || joints.len() != 6 {
-        return Err((
-            "joint".into(),
-            format!("a six-axis arm needs 6 revolute joints to the flange, the chain has {revolute}"),
-        ));
+pub(crate) fn fraction(field: &str, value: f64) -> Result<(), (String, String)> {
+    if value > 1.0 {
+        return Err((field.into(), format!("is a fraction and must be at most 1, got {value}")));
     }
-    Ok(joints)
+    Ok(())
 }

@@ -1,46 +1,78 @@
-//! The energy model of an arm, documented here because the report's `energy_j` comes
-//! from it:
+//! The energy model of each robot type, documented here because the report's
+//! `energy_j` comes from it. Every action costs its standing power for its duration
+//! plus the mechanical work of its motion:
 //!
-//!   E = P_idle · T  +  Σ_motions Σ_steps Σ_joints |τ_j · Δq_j| / η
+//!   E = P_stand · T  +  W / η
 //!
-//! P_idle (the controller, the drives holding the arm) is drawn the whole working time
-//! T. The second term is the mechanical work of the joint drives against gravity:
-//! τ_j is the gravity torque about joint j from the link masses beyond it (each at the
-//! middle of its link), the tool and the payload (at the tool centre point), evaluated
-//! at the middle of each checked step of the motion, and Δq_j is the joint's travel in
-//! that step. Work done and work absorbed both cost energy (no regeneration); η is
-//! the drives' efficiency. Inertial and friction losses are not modelled.
+//! - Arm: P_stand is the controller with the drives holding the arm (`idle_power_w`);
+//!   W = Σ_steps Σ_joints |τ_j · Δq_j|, τ_j the gravity torque about joint j from the link
+//!   masses beyond it (each at the middle of its link), the tool and the payload (at the
+//!   tool centre point), at the middle of each checked step. Work done and work absorbed
+//!   both cost (no regeneration). Inertial and friction losses are not modelled.
+//! - Wheeled base: W = c_rr · m · g · d (rolling) + Σ_legs ½ · m · v_peak² (speeding up;
+//!   braking is not regenerated), m the base with arm, tool and payload.
+//! - UAV: P_stand in the air is the avionics plus the hover power of
+//!   [`FlightSection::hover_power_w`](crate::robot::flight::FlightSection::hover_power_w),
+//!   which grows with the carried mass; W = m · g · Δz for every climb. On the ground only
+//!   the avionics draw.
 
 use crate::geometry::Vec3;
-use crate::robot::Robot;
+use crate::robot::flight::GRAVITY_M_S2;
 use crate::robot::kinematics::Joints;
-
-const GRAVITY_M_S2: f64 = 9.81;
+use crate::robot::{Configuration, Robot};
 
 /// Electrical energy of the mechanical work along `waypoints`, joules, carrying
-/// `payload_kg` at the tool.
-pub fn motion_work_j(robot: &Robot, waypoints: &[Joints], payload_kg: f64) -> f64 {
-    let efficiency = robot.description.energy.drive_efficiency;
-    let work: f64 = waypoints
-        .windows(2)
-        .map(|step| {
-            let middle: Joints = std::array::from_fn(|j| (step[0][j] + step[1][j]) / 2.0);
-            let torques = gravity_torques(robot, &middle, payload_kg);
-            (0..6).map(|j| (torques[j] * (step[1][j] - step[0][j])).abs()).sum::<f64>()
-        })
-        .sum();
-    work / efficiency
+/// `payload_kg`; the base's legs are given as corner points when it drove.
+pub fn motion_work_j(robot: &Robot, waypoints: &[Configuration], payload_kg: f64, legs: &[[f64; 2]]) -> f64 {
+    let description = &robot.description;
+    let carried = description.tool.mass_kg + payload_kg;
+    let mut work = 0.0;
+    if description.arm.is_some() {
+        work += waypoints
+            .windows(2)
+            .map(|step| {
+                let joints: Joints = std::array::from_fn(|j| (step[0].joints[j] + step[1].joints[j]) / 2.0);
+                let middle = Configuration { base: step[0].base, joints };
+                let torques = gravity_torques(robot, &middle, payload_kg);
+                (0..6).map(|j| (torques[j] * (step[1].joints[j] - step[0].joints[j])).abs()).sum::<f64>()
+            })
+            .sum::<f64>();
+    }
+    if let Some(base) = &description.base
+        && legs.len() > 1
+    {
+        let mass = base.mass_kg + carried;
+        let distance: f64 = legs.windows(2).map(|w| crate::robot::base::distance(w[0], w[1])).sum();
+        let speeding_up: f64 = base.peak_speeds(legs, payload_kg > 0.0).iter().map(|v| 0.5 * mass * v * v).sum();
+        work += base.rolling_resistance * mass * GRAVITY_M_S2 * distance + speeding_up;
+    }
+    if let Some(flight) = &description.flight {
+        let mass = flight.mass_kg + carried;
+        let climb: f64 = waypoints.windows(2).map(|w| (w[1].base.z - w[0].base.z).max(0.0)).sum();
+        work += mass * GRAVITY_M_S2 * climb;
+    }
+    work / description.energy.drive_efficiency
 }
 
-/// Idle energy over `seconds`, joules.
-pub fn idle_energy_j(robot: &Robot, seconds: f64) -> f64 {
-    robot.description.energy.idle_power_w * seconds
+/// What the robot draws standing (or hovering) while carrying `payload_kg`, watts.
+pub fn standing_power_w(robot: &Robot, payload_kg: f64) -> f64 {
+    let energy = &robot.description.energy;
+    match &robot.description.flight {
+        Some(flight) if robot.airborne => {
+            energy.idle_power_w
+                + flight.hover_power_w(robot.description.tool.mass_kg + payload_kg, energy.drive_efficiency)
+        }
+        _ => energy.idle_power_w,
+    }
 }
 
-/// Gravity torque about each joint at joints `q`, newton-metres.
-pub fn gravity_torques(robot: &Robot, q: &Joints, payload_kg: f64) -> [f64; 6] {
-    let frames = robot.frames(q);
-    let [column, upper_arm, forearm, wrist] = robot.description.links.masses_kg;
+/// Gravity torque about each joint of the arm in `config`, newton-metres (zero
+/// without an arm).
+pub fn gravity_torques(robot: &Robot, config: &Configuration, payload_kg: f64) -> [f64; 6] {
+    let (Some(frames), Some(arm)) = (robot.frames(config), robot.description.arm.as_ref()) else {
+        return [0.0; 6];
+    };
+    let [column, upper_arm, forearm, wrist] = arm.links.masses_kg;
     let [base, shoulder, elbow, ..] = frames.joint_origins;
     let tool = robot.tool_at(&frames).translation;
     // (mass, position, first joint it does not hang beyond): a mass moves with joints 1..=n.

@@ -1,40 +1,54 @@
-//! Robot models: the description from robots/, the arm's kinematics and joint state,
-//! and the planning and timing of motions.
+//! Robot models: the description from robots/, the robot's state (where its base or
+//! airframe is, its arm's joints, its effector), and the planning and timing of its
+//! motions. One model serves the three types: a fixed arm (an arm), a mobile
+//! manipulator (an arm on a base that drives) and a UAV (an airframe with a tool under it).
 
+pub mod arm;
+pub mod base;
 mod description;
 pub mod energy;
+pub mod flight;
 pub mod kinematics;
 pub mod motion;
+mod numeric_ik;
 pub mod urdf;
 
-pub use description::{EffectorKind, JointLimits, RobotDescription, RobotType, ToolSection};
+pub use arm::{Arm, JointLimits, LinkSection, MotionSection};
+pub use description::{EffectorKind, EnergySection, RobotDescription, RobotSection, RobotType, ToolSection};
 
 use crate::action::{ActionError, ActionErrorKind};
-use crate::geometry::{Pose, Quat, Transform, Vec3, wrap_angle};
+use crate::geometry::{Pose, Position, Quat, Transform, Vec3};
 use kinematics::{ArmFrames, Joints};
 use motion::trapezoid_duration;
 
-/// How the tool travels to a target.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MotionKind {
-    /// Straight line of the tool centre point.
-    Linear,
-    /// Joint-interpolated: fastest, the path is not a line.
-    Joint,
+/// Where every moving part of the robot is: the base (the arm's mount, or the
+/// airframe's centre for a UAV) and the arm's joints.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Configuration {
+    pub base: Vec3,
+    pub joints: Joints,
 }
 
-/// A planned motion: the joint values at every checked point, start to end, and how
-/// long the arm needs for it.
+/// A planned motion: the configuration at every checked point, start to end, and how
+/// long the robot needs for it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
-    pub waypoints: Vec<Joints>,
+    pub waypoints: Vec<Configuration>,
     pub duration_s: f64,
 }
 
 impl Plan {
-    pub fn end(&self) -> Joints {
-        self.waypoints.last().copied().unwrap_or([0.0; 6])
+    pub fn end(&self) -> Option<Configuration> {
+        self.waypoints.last().copied()
     }
+}
+
+/// The constrained straight motions of task 9: a slide keeps the tool's height and
+/// orientation (it moves along a surface), a lift keeps its X, Y and orientation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactMode {
+    Slide,
+    Lift,
 }
 
 /// Largest joint step between two checked points of a straight-line motion before it
@@ -43,6 +57,9 @@ const MAX_JOINT_STEP_RAD: f64 = 0.1;
 
 /// Joint-space step between checked points of a joint motion, radians.
 const JOINT_CHECK_STEP_RAD: f64 = 1.0_f64 * std::f64::consts::PI / 180.0;
+
+/// How far a slide may change the height, or a lift the X and Y, metres.
+const CONTACT_TOLERANCE_M: f64 = 1e-4;
 
 /// The grasp frame's Z points up out of the piece; the tool points down into it.
 fn tool_flip() -> Quat {
@@ -54,17 +71,27 @@ fn tool_flip() -> Quat {
 pub struct Robot {
     pub description: RobotDescription,
     pub joints: Joints,
+    /// The arm's base (on a mobile manipulator, its mount on the deck) or the UAV's
+    /// airframe centre, world frame.
+    pub base: Vec3,
+    /// Whether the UAV is in the air.
+    pub airborne: bool,
     /// Whether the gripper is closed (a suction robot reports it open).
     pub gripper_closed: bool,
     pub suction_on: bool,
 }
 
 impl Robot {
-    /// The robot at its home joints with the gripper open. Checking the gripper before
-    /// the first grasp is a condition of the tasks, not something the simulation forces.
+    /// The robot where its file puts it, at its home joints, landed, with the gripper
+    /// open. Checking the gripper before the first grasp is a condition of the tasks,
+    /// not something the simulation forces.
     pub fn new(description: RobotDescription) -> Self {
-        let joints = home_joints(&description);
-        Self { description, joints, gripper_closed: false, suction_on: false }
+        let joints = description.arm.as_ref().map_or([0.0; 6], |arm| arm.home);
+        let mut base = Vec3::from(description.robot.base);
+        if let Some(flight) = &description.flight {
+            base.z += flight.landed_centre_height_m();
+        }
+        Self { description, joints, base, airborne: false, gripper_closed: false, suction_on: false }
     }
 
     pub fn robot_type(&self) -> RobotType {
@@ -79,49 +106,68 @@ impl Robot {
         &self.description.robot.name
     }
 
-    pub fn home_joints(&self) -> Joints {
-        home_joints(&self.description)
+    pub fn configuration(&self) -> Configuration {
+        Configuration { base: self.base, joints: self.joints }
     }
 
-    fn base(&self) -> Vec3 {
-        let [x, y, z] = self.description.robot.base;
-        Vec3::new(x, y, z)
-    }
-
-    /// The arm's frames in the world for joints `q`.
-    pub fn frames(&self, q: &Joints) -> ArmFrames {
-        let mut frames = self.description.kinematics.frames(q);
-        let base = self.base();
-        for origin in &mut frames.joint_origins {
-            *origin += base;
+    /// Moves the robot to the end of a plan it was allowed to carry out.
+    pub fn apply(&mut self, plan: &Plan) {
+        if let Some(end) = plan.end() {
+            self.base = end.base;
+            self.joints = end.joints;
         }
-        frames.forearm_start += base;
-        frames.wrist_centre += base;
-        frames.flange.translation += base;
-        frames
     }
 
-    /// The tool centre point's transform (Z pointing out of the tool) for joints `q`.
-    pub fn tool_transform(&self, q: &Joints) -> Transform {
-        self.tool_at(&self.frames(q))
+    /// The arm, or a refusal naming the robot type for `function`.
+    pub fn arm_for(&self, function: &str) -> Result<&Arm, ActionError> {
+        self.description.arm.as_ref().ok_or_else(|| {
+            ActionError::new(
+                ActionErrorKind::NotSupported,
+                format!(
+                    "{function}() moves an arm; this task's robot {} is {} without one (use fly_to)",
+                    self.name(),
+                    self.robot_type().describe()
+                ),
+            )
+        })
     }
 
-    /// The tool centre point's transform for frames already computed (saves a second
-    /// forward kinematics where both are needed).
+    /// The arm's frames in `config`, if the robot has an arm.
+    pub fn frames(&self, config: &Configuration) -> Option<ArmFrames> {
+        self.description.arm.as_ref().map(|arm| arm.frames(&config.joints, config.base))
+    }
+
+    /// The tool centre point's transform (Z pointing out of the tool) in `config`.
+    pub fn tool_transform_at(&self, config: &Configuration) -> Transform {
+        match self.frames(config) {
+            Some(frames) => self.tool_at(&frames),
+            None => {
+                let below = self.description.flight.as_ref().map_or(0.0, |f| f.body_size_m[2] / 2.0);
+                let tip = config.base - Vec3::new(0.0, 0.0, below + self.description.tool.length_m);
+                Transform::from_parts(tip, tool_flip())
+            }
+        }
+    }
+
+    /// The tool centre point's transform for arm frames already computed.
     pub fn tool_at(&self, frames: &ArmFrames) -> Transform {
         let flange = frames.flange;
         let tip = flange.translation + flange.rotation * Vec3::new(0.0, 0.0, self.description.tool.length_m);
         Transform::from_parts(tip, flange.rotation)
     }
 
-    /// The grasp pose [X, Y, Z, Yaw, Pitch, Roll] the tool is at for joints `q`.
-    pub fn tool_pose_at(&self, q: &Joints) -> Pose {
-        let tool = self.tool_transform(q);
+    pub fn tool_transform(&self) -> Transform {
+        self.tool_transform_at(&self.configuration())
+    }
+
+    /// The grasp pose [X, Y, Z, Yaw, Pitch, Roll] the tool is at in `config`.
+    pub fn tool_pose_at(&self, config: &Configuration) -> Pose {
+        let tool = self.tool_transform_at(config);
         Pose::from_transform(&Transform::from_parts(tool.translation, tool.rotation * tool_flip().inverse()))
     }
 
     pub fn tool_pose(&self) -> Pose {
-        self.tool_pose_at(&self.joints)
+        self.tool_pose_at(&self.configuration())
     }
 
     /// The tool transform that puts the tool at grasp pose `pose`.
@@ -129,86 +175,39 @@ impl Robot {
         Transform::from_parts(pose.position().to_vec(), pose.rotation() * tool_flip())
     }
 
-    /// The joint solution for tool transform `tool` nearest to `near`, within limits.
-    fn solve(&self, tool: &Transform, near: &Joints) -> Result<Joints, ActionError> {
+    /// The arm's joints for tool transform `tool`, nearest to `near`, with the arm's
+    /// base where it stands now.
+    fn solve(&self, arm: &Arm, tool: &Transform, near: &Joints) -> Result<Joints, ActionError> {
         let back = tool.rotation * Vec3::new(0.0, 0.0, -self.description.tool.length_m);
-        let flange = Transform::from_parts(tool.translation + back - self.base(), tool.rotation);
-        let solutions = self.description.kinematics.inverse(&flange, near);
-        if solutions.is_empty() {
-            return Err(ActionError::new(
-                ActionErrorKind::Unreachable,
-                format!(
-                    "{} cannot reach [{:.3}, {:.3}, {:.3}] in that orientation",
-                    self.name(),
-                    tool.translation.x,
-                    tool.translation.y,
-                    tool.translation.z
-                ),
-            ));
-        }
-        let mut best: Option<(f64, Joints)> = None;
-        let mut nearest_violation: Option<(f64, Joints)> = None;
-        for solution in solutions {
-            let candidate = self.unwrap_near(&solution, near);
-            let distance: f64 = candidate.iter().zip(near).map(|(a, b)| (a - b).powi(2)).sum();
-            let slot = if self.within_limits(&candidate) { &mut best } else { &mut nearest_violation };
-            if slot.as_ref().is_none_or(|(d, _)| distance < *d) {
-                *slot = Some((distance, candidate));
-            }
-        }
-        match (best, nearest_violation) {
-            (Some((_, joints)), _) => Ok(joints),
-            (None, violation) => Err(ActionError::new(
-                ActionErrorKind::LimitExceeded,
-                format!(
-                    "every arm configuration that reaches [{:.3}, {:.3}, {:.3}] breaks a joint limit: {}",
-                    tool.translation.x,
-                    tool.translation.y,
-                    tool.translation.z,
-                    violation.and_then(|(_, q)| self.limit_violation(&q)).unwrap_or_default()
-                ),
-            )),
-        }
-    }
-
-    /// Each angle moved by whole turns to lie nearest `near` (joints with more than a turn
-    /// of range can reach the same pose several ways).
-    fn unwrap_near(&self, q: &Joints, near: &Joints) -> Joints {
-        std::array::from_fn(|i| near[i] + wrap_angle(q[i] - near[i]))
-    }
-
-    /// The first joint outside its limits.
-    fn violating_joint(&self, q: &Joints) -> Option<(usize, f64)> {
-        self.description.joints.iter().zip(q).enumerate().find_map(|(i, (limits, value))| {
-            let degrees = value.to_degrees();
-            (degrees < limits.min_deg - 1e-9 || degrees > limits.max_deg + 1e-9).then_some((i, degrees))
+        let flange = Transform::from_parts(tool.translation + back - self.base, tool.rotation);
+        let t = tool.translation;
+        arm.solve(&flange, near).map_err(|error| ActionError {
+            message: format!("{} cannot reach [{:.3}, {:.3}, {:.3}]: {}", self.name(), t.x, t.y, t.z, error.message),
+            ..error
         })
     }
 
-    /// Whether every joint is within its limits.
-    pub fn within_limits(&self, q: &Joints) -> bool {
-        self.violating_joint(q).is_none()
+    /// The joints (within limits, nearest the current ones) that put the tool at grasp
+    /// pose `target` from where the base stands now.
+    pub fn joints_for(&self, target: &Pose) -> Result<Joints, ActionError> {
+        let arm = self.arm_for("move_joints")?;
+        self.solve(arm, &Self::tool_target(target), &self.joints)
     }
 
-    /// The first joint outside its limits, in words (for error messages).
-    pub fn limit_violation(&self, q: &Joints) -> Option<String> {
-        self.violating_joint(q).map(|(i, degrees)| {
-            let limits = &self.description.joints[i];
-            format!(
-                "{} would be at {degrees:.1}°, its range is {:.1}° to {:.1}°",
-                limits.name, limits.min_deg, limits.max_deg
-            )
-        })
+    fn arm_plan(&self, waypoints: Vec<Joints>, duration_s: f64) -> Plan {
+        let waypoints = waypoints.into_iter().map(|joints| Configuration { base: self.base, joints }).collect();
+        Plan { waypoints, duration_s }
     }
 
-    /// Plans a straight-line motion of the tool to `target`, checking reach, limits and
-    /// jumps at every step.
-    pub fn plan_linear(&self, target: &Pose) -> Result<Plan, ActionError> {
-        let start = self.tool_transform(&self.joints);
+    /// Plans a straight-line motion of the tool to `target` at the arm's linear speed,
+    /// or at `speed_m_s` if given, checking reach, limits and jumps at every step.
+    pub fn plan_linear(&self, function: &str, target: &Pose, speed_m_s: Option<f64>) -> Result<Plan, ActionError> {
+        let arm = self.arm_for(function)?;
+        let start = self.tool_transform();
         let end = Self::tool_target(target);
         let length = (end.translation - start.translation).length();
         let angle = start.rotation.angle_between(end.rotation);
-        let step = self.description.motion.check_step_m;
+        let step = arm.motion.check_step_m;
         let steps = ((length / step).ceil().max((angle / JOINT_CHECK_STEP_RAD).ceil()).max(1.0)) as usize;
         let mut waypoints = Vec::with_capacity(steps + 1);
         waypoints.push(self.joints);
@@ -219,7 +218,7 @@ impl Robot {
                 start.translation.lerp(end.translation, s),
                 start.rotation.slerp(end.rotation, s),
             );
-            let q = self.solve(&point, &previous).map_err(|error| ActionError {
+            let q = self.solve(arm, &point, &previous).map_err(|error| ActionError {
                 message: format!("the straight line stops at {:.0}% of the way: {}", s * 100.0, error.message),
                 ..error
             })?;
@@ -229,7 +228,7 @@ impl Robot {
                     format!(
                         "the straight line passes a singularity at {:.0}% of the way ({} would turn {:.0}° in one step); use move_joints or another path",
                         s * 100.0,
-                        self.description.joints[joint].name,
+                        arm.joints[joint].name,
                         jump.to_degrees()
                     ),
                 ));
@@ -237,16 +236,52 @@ impl Robot {
             waypoints.push(q);
             previous = q;
         }
-        let motion = &self.description.motion;
-        let cartesian = trapezoid_duration(length, motion.linear_speed_m_s, motion.linear_accel_m_s2)
+        let motion = &arm.motion;
+        let speed = speed_m_s.unwrap_or(motion.linear_speed_m_s);
+        let cartesian = trapezoid_duration(length, speed, motion.linear_accel_m_s2)
             .max(trapezoid_duration(angle, motion.angular_speed_rad_s, 2.0 * motion.angular_speed_rad_s));
-        let duration_s = cartesian.max(self.joint_path_duration(&waypoints));
-        Ok(Plan { waypoints, duration_s })
+        let duration_s = cartesian.max(arm.joint_path_duration(waypoints.iter()));
+        Ok(self.arm_plan(waypoints, duration_s))
+    }
+
+    /// Plans a slide or a lift to `target`: a straight line at the contact speed that
+    /// keeps what the mode keeps, or an invalid-argument refusal saying what changed.
+    pub fn plan_contact(&self, mode: ContactMode, target: &Pose) -> Result<Plan, ActionError> {
+        let function = match mode {
+            ContactMode::Slide => "slide_to",
+            ContactMode::Lift => "lift_to",
+        };
+        let arm = self.arm_for(function)?;
+        let now = self.tool_pose();
+        let turned = now.rotation_angle_to(target);
+        if turned > 1e-3 {
+            return Err(ActionError::invalid_argument(format!(
+                "{function}() keeps the tool's orientation; the target turns it {:.1}°",
+                turned.to_degrees()
+            )));
+        }
+        match mode {
+            ContactMode::Slide if (target.z - now.z).abs() > CONTACT_TOLERANCE_M => {
+                return Err(ActionError::invalid_argument(format!(
+                    "slide_to() keeps the tool's height; the target changes Z by {:+.3} m (use lift_to for that)",
+                    target.z - now.z
+                )));
+            }
+            ContactMode::Lift if (target.x - now.x).hypot(target.y - now.y) > CONTACT_TOLERANCE_M => {
+                return Err(ActionError::invalid_argument(format!(
+                    "lift_to() moves the tool only vertically; the target is {:.3} m away sideways (use slide_to or move_to)",
+                    (target.x - now.x).hypot(target.y - now.y)
+                )));
+            }
+            _ => {}
+        }
+        self.plan_linear(function, target, Some(arm.motion.contact_speed_m_s))
     }
 
     /// Plans a joint-interpolated motion to joints `target`.
-    pub fn plan_joints(&self, target: Joints) -> Result<Plan, ActionError> {
-        if let Some(violation) = self.limit_violation(&target) {
+    pub fn plan_joints(&self, function: &str, target: Joints) -> Result<Plan, ActionError> {
+        let arm = self.arm_for(function)?;
+        if let Some(violation) = arm.limit_violation(&target) {
             return Err(ActionError::new(ActionErrorKind::LimitExceeded, violation));
         }
         let largest = largest_step(&self.joints, &target).map_or(0.0, |(_, d)| d);
@@ -257,41 +292,121 @@ impl Robot {
                 std::array::from_fn(|j| self.joints[j] + (target[j] - self.joints[j]) * s)
             })
             .collect::<Vec<Joints>>();
-        let duration_s = self.joint_path_duration(&waypoints);
-        Ok(Plan { waypoints, duration_s })
+        let duration_s = arm.joint_path_duration(waypoints.iter());
+        Ok(self.arm_plan(waypoints, duration_s))
     }
 
     /// Plans a joint-interpolated motion that ends with the tool at `target`.
     pub fn plan_joints_to(&self, target: &Pose) -> Result<Plan, ActionError> {
-        self.plan_joints(self.joints_for(target)?)
+        self.plan_joints("move_joints", self.joints_for(target)?)
     }
 
-    /// The joints (within limits, nearest the current ones) that put the tool at grasp
-    /// pose `target`.
-    pub fn joints_for(&self, target: &Pose) -> Result<Joints, ActionError> {
-        self.solve(&Self::tool_target(target), &self.joints)
+    /// Plans the way home for the arm.
+    pub fn plan_home(&self) -> Result<Plan, ActionError> {
+        let home = self.arm_for("go_home")?.home;
+        self.plan_joints("go_home", home)
     }
 
-    /// The time each joint needs to travel its share of the path at its scaled speed and
-    /// acceleration; the slowest joint sets the pace for all.
-    fn joint_path_duration(&self, waypoints: &[Joints]) -> f64 {
-        let scaling = self.description.motion.speed_scaling;
-        (0..6)
-            .map(|j| {
-                let travel: f64 = waypoints.windows(2).map(|w| (w[1][j] - w[0][j]).abs()).sum();
-                let limits = &self.description.joints[j];
-                trapezoid_duration(
-                    travel,
-                    limits.max_speed_deg_s.to_radians() * scaling,
-                    limits.max_accel_deg_s2.to_radians() * scaling,
-                )
-            })
-            .fold(0.0, f64::max)
+    /// The base driving along `legs` (corner points, start to end) with the arm as it
+    /// is, checked every half grid cell.
+    pub fn plan_drive(&self, legs: &[[f64; 2]], loaded: bool) -> Option<Plan> {
+        let base = self.description.base.as_ref()?;
+        let step = base.grid_m / 2.0;
+        let mut waypoints = vec![self.configuration()];
+        for leg in legs.windows(2) {
+            let steps = ((base::distance(leg[0], leg[1]) / step).ceil() as usize).max(1);
+            for i in 1..=steps {
+                let s = i as f64 / steps as f64;
+                let at = Vec3::new(leg[0][0] + (leg[1][0] - leg[0][0]) * s, leg[0][1] + (leg[1][1] - leg[0][1]) * s, self.base.z);
+                waypoints.push(Configuration { base: at, joints: self.joints });
+            }
+        }
+        Some(Plan { waypoints, duration_s: base.path_duration_s(legs, loaded) })
     }
-}
 
-fn home_joints(description: &RobotDescription) -> Joints {
-    description.robot.home_joints_deg.map(f64::to_radians)
+    /// The airframe centre that puts the UAV's tool centre point at `tool`.
+    pub fn body_for_tool(&self, tool: Vec3) -> Vec3 {
+        let below = self.description.flight.as_ref().map_or(0.0, |f| f.body_size_m[2] / 2.0);
+        tool + Vec3::new(0.0, 0.0, below + self.description.tool.length_m)
+    }
+
+    /// Plans a straight flight of the airframe to `body`, checking the altitude limits.
+    pub fn plan_flight(&self, function: &str, body: Vec3) -> Result<Plan, ActionError> {
+        let Some(flight) = self.description.flight.as_ref() else {
+            return Err(self.not_a("UAV", function));
+        };
+        let half = flight.body_size_m[2] / 2.0;
+        let underside = body.z - half;
+        if underside > flight.max_altitude_m {
+            return Err(ActionError::new(
+                ActionErrorKind::LimitExceeded,
+                format!(
+                    "{function}() would take the airframe's underside to {underside:.3} m, above the {} m ceiling",
+                    flight.max_altitude_m
+                ),
+            ));
+        }
+        if self.airborne && underside < flight.min_altitude_m - 1e-9 {
+            return Err(ActionError::new(
+                ActionErrorKind::LimitExceeded,
+                format!(
+                    "{function}() would take the airframe's underside down to {underside:.3} m, below the {} m minimum flight altitude (use land() to land)",
+                    flight.min_altitude_m
+                ),
+            ));
+        }
+        let travel = body - self.base;
+        let steps = ((travel.length() / flight.check_step_m).ceil() as usize).max(1);
+        let waypoints = (0..=steps)
+            .map(|i| Configuration { base: self.base + travel * (i as f64 / steps as f64), joints: self.joints })
+            .collect();
+        let duration_s = flight.flight_duration_s(travel.x.hypot(travel.y), travel.z);
+        Ok(Plan { waypoints, duration_s })
+    }
+
+    /// A refusal: `function` needs a robot of another type.
+    pub fn not_a(&self, needed: &str, function: &str) -> ActionError {
+        ActionError::new(
+            ActionErrorKind::NotSupported,
+            format!(
+                "{function}() needs a {needed}; this task's robot {} is {}",
+                self.name(),
+                self.robot_type().describe()
+            ),
+        )
+    }
+
+    /// Heaviest tool and payload together, kilograms.
+    pub fn payload_limit_kg(&self) -> f64 {
+        self.description.robot.payload_kg
+    }
+
+    /// Whether a point of the world is where the tool can be: reachable by the arm from
+    /// where its base stands, or within the UAV's flight envelope.
+    pub fn can_reach(&self, target: &Pose) -> Result<(), ActionError> {
+        match &self.description.flight {
+            Some(flight) => {
+                let underside = self.body_for_tool(target.position().to_vec()).z - flight.body_size_m[2] / 2.0;
+                if underside < flight.min_altitude_m || underside > flight.max_altitude_m {
+                    Err(ActionError::new(
+                        ActionErrorKind::LimitExceeded,
+                        format!(
+                            "the airframe's underside would be at {underside:.3} m, outside the flight altitudes {} to {} m",
+                            flight.min_altitude_m, flight.max_altitude_m
+                        ),
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+            None => self.joints_for(target).map(|_| ()),
+        }
+    }
+
+    /// The tool centre's position now.
+    pub fn tool_position(&self) -> Position {
+        Position::from_vec(self.tool_transform().translation)
+    }
 }
 
 /// The joint that moves most between `a` and `b`, and by how much.
@@ -303,9 +418,13 @@ fn largest_step(a: &Joints, b: &Joints) -> Option<(usize, f64)> {
 mod tests {
     use super::*;
 
+    fn load(file: &str) -> Robot {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots").join(file);
+        Robot::new(RobotDescription::load(&path).unwrap_or_else(|e| panic!("{file} loads: {e}")))
+    }
+
     fn irb6700() -> Robot {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/abb-irb6700-235-265.toml");
-        Robot::new(RobotDescription::load(&path).expect("the IRB6700 file loads"))
+        load("abb-irb6700-235-265.toml")
     }
 
     #[test]
@@ -315,7 +434,7 @@ mod tests {
         target[0] += 90f64.to_radians();
         // Joint 1 at half its 100 °/s and 250 °/s²: 50 °/s, 125 °/s². Ramping to speed
         // takes 0.4 s and 20°, so 90° take 90/50 + 50/125 = 2.2 s.
-        let plan = robot.plan_joints(target).expect("within limits");
+        let plan = robot.plan_joints("move_joints", target).expect("within limits");
         assert!((plan.duration_s - 2.2).abs() < 1e-9, "{}", plan.duration_s);
     }
 
@@ -324,9 +443,9 @@ mod tests {
         let robot = irb6700();
         let start = robot.tool_pose();
         // 0.3 m at 0.5 m/s with 1 m/s²: 0.5 s of ramps, 0.05 m of them each way, 1.1 s.
-        let plan = robot.plan_linear(&start.raised(-0.3)).expect("reachable");
+        let plan = robot.plan_linear("move_to", &start.raised(-0.3), None).expect("reachable");
         assert!((plan.duration_s - 1.1).abs() < 1e-9, "{}", plan.duration_s);
-        let end = robot.tool_pose_at(&plan.end());
+        let end = robot.tool_pose_at(&plan.end().expect("a plan has points"));
         assert!((end.z - (start.z - 0.3)).abs() < 1e-9);
     }
 
@@ -335,7 +454,7 @@ mod tests {
         let robot = irb6700();
         let mut target = robot.joints;
         target[1] = 90f64.to_radians();
-        let error = robot.plan_joints(target).expect_err("joint 2 stops at 85°");
+        let error = robot.plan_joints("move_joints", target).expect_err("joint 2 stops at 85°");
         assert_eq!(error.kind, ActionErrorKind::LimitExceeded);
         assert!(
             error.message.starts_with("joint 2 would be at 90.0°, its range is -65.0° to 85.0°"),
@@ -350,7 +469,7 @@ mod tests {
         let far = Pose { x: 4.0, y: 0.0, z: 1.0, yaw: 0.0, pitch: 0.0, roll: 0.0 };
         let error = robot.plan_joints_to(&far).expect_err("4 m is beyond a 2.65 m arm");
         assert_eq!(error.kind, ActionErrorKind::Unreachable);
-        let error = robot.plan_linear(&far).expect_err("the line leaves the reach");
+        let error = robot.plan_linear("move_to", &far, None).expect_err("the line leaves the reach");
         assert_eq!(error.kind, ActionErrorKind::Unreachable);
         assert!(error.message.starts_with("the straight line stops at"), "{}", error.message);
     }
@@ -369,7 +488,41 @@ mod tests {
         let robot = irb6700();
         let home = robot.tool_pose();
         assert!((home.x - 1.5025).abs() < 1e-9 && home.y.abs() < 1e-9 && (home.z - 1.665).abs() < 1e-9, "{home:?}");
-        let down = robot.tool_transform(&robot.joints).rotation * Vec3::Z;
+        let down = robot.tool_transform().rotation * Vec3::Z;
         assert!((down - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-9);
+    }
+
+    #[test]
+    fn the_ur5_reaches_poses_by_damped_least_squares_within_a_nanometre() {
+        let robot = load("ur5-mobile.toml");
+        let arm = robot.description.arm.as_ref().expect("an arm");
+        let mut checked = 0;
+        for i in 0..200 {
+            let q: Joints = std::array::from_fn(|j| robot.joints[j] + (((i * 7 + j * 13) % 23) as f64 / 23.0 - 0.5));
+            let flange = arm.chain.forward(&q);
+            let solved = arm.solve(&flange, &robot.joints).expect("a pose the arm was at is reachable");
+            let back = arm.chain.forward(&solved);
+            assert!((back.translation - flange.translation).length() < 1e-9, "{q:?}");
+            let (a, b) = (crate::geometry::Mat3::from_quat(back.rotation), crate::geometry::Mat3::from_quat(flange.rotation));
+            assert!(a.abs_diff_eq(b, 1e-9), "{q:?}");
+            checked += 1;
+        }
+        assert_eq!(checked, 200);
+    }
+
+    #[test]
+    fn the_ur5_cannot_reach_past_its_arm_length() {
+        let robot = load("ur5-mobile.toml");
+        let far = Pose { x: robot.base.x + 1.2, y: robot.base.y, z: robot.base.z, yaw: 0.0, pitch: 0.0, roll: 0.0 };
+        let error = robot.joints_for(&far).expect_err("1.2 m is beyond a 0.85 m arm");
+        assert_eq!(error.kind, ActionErrorKind::Unreachable, "{}", error.message);
+    }
+
+    #[test]
+    fn a_uav_refuses_arm_motions_naming_its_type() {
+        let robot = load("quadrotor-1kg.toml");
+        let error = robot.plan_linear("move_to", &robot.tool_pose(), None).expect_err("no arm");
+        assert_eq!(error.kind, ActionErrorKind::NotSupported);
+        assert!(error.message.contains("is a UAV"), "{}", error.message);
     }
 }

@@ -39,14 +39,26 @@ impl UrdfChain {
 
     /// The tip link's pose for the revolute joints' values `q`, relative to the root.
     pub fn forward(&self, q: &[f64]) -> Transform {
+        self.frames(q).1
+    }
+
+    /// Each revolute joint's origin and unit axis, and the tip link's pose, for the
+    /// joints' values `q`, relative to the root (what a Jacobian needs).
+    pub fn frames(&self, q: &[f64]) -> (Vec<(Vec3, Vec3)>, Transform) {
         let mut values = q.iter();
-        self.joints.iter().fold(Transform::IDENTITY, |pose, joint| {
+        let mut axes = Vec::with_capacity(q.len());
+        let tip = self.joints.iter().fold(Transform::IDENTITY, |pose, joint| {
+            let at = pose * joint.origin;
             let turn = match joint.axis {
-                Some(axis) => Quat::from_axis_angle(axis, values.next().copied().unwrap_or(0.0)),
+                Some(axis) => {
+                    axes.push((at.translation, at.rotation * axis));
+                    Quat::from_axis_angle(axis, values.next().copied().unwrap_or(0.0))
+                }
                 None => Quat::IDENTITY,
             };
-            pose * joint.origin * Transform::from_rotation(turn)
-        })
+            at * Transform::from_rotation(turn)
+        });
+        (axes, tip)
     }
 }
 
@@ -139,9 +151,11 @@ mod tests {
     fn the_irb6700_urdf_and_its_opw_parameters_are_the_same_arm_everywhere() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/abb-irb6700-235-265.toml");
         let robot = RobotDescription::load(&path).expect("the IRB6700 loads");
+        let arm = robot.arm.expect("an arm");
+        let crate::robot::arm::Solver::ClosedForm(opw) = &arm.solver else { panic!("the IRB6700 has OPW parameters") };
         for i in 0..500 {
             let q: [f64; 6] = std::array::from_fn(|j| ((i * 7 + j * 13) % 97) as f64 / 97.0 * 6.0 - 3.0);
-            let (opw, urdf) = (robot.kinematics.forward(&q), robot.chain.forward(&q));
+            let (opw, urdf) = (opw.forward(&q), arm.chain.forward(&q));
             assert!((opw.translation - urdf.translation).length() < 1e-9, "{q:?}");
             let (a, b) =
                 (crate::geometry::Mat3::from_quat(opw.rotation), crate::geometry::Mat3::from_quat(urdf.rotation));

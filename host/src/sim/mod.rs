@@ -10,8 +10,25 @@ use rapier3d_f64::prelude::RigidBodyHandle;
 use crate::action::ActionError;
 use crate::geometry::{Pose, Position, Transform, Vec3};
 use crate::robot::EffectorKind;
+use crate::robot::base::Footprint;
 use crate::task::TaskFile;
 use physics::Physics;
+
+/// The floor's name as fixtures and messages give it.
+pub const FLOOR: &str = "floor";
+
+/// The world-frame bounds (lowest and highest corner) of a box.
+fn box_bounds(pose: &Transform, half: Vec3) -> (Vec3, Vec3) {
+    let mut low = Vec3::splat(f64::INFINITY);
+    let mut high = Vec3::splat(f64::NEG_INFINITY);
+    for corner in 0..8 {
+        let sign = |bit: usize| if corner & bit == 0 { -1.0 } else { 1.0 };
+        let point = *pose * Vec3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z);
+        low = low.min(point);
+        high = high.max(point);
+    }
+    (low, high)
+}
 
 /// Thickness of the floor slab under z = 0, metres.
 const FLOOR_THICKNESS_M: f64 = 0.1;
@@ -28,6 +45,8 @@ pub struct Piece {
     pub size: [f64; 3],
     pub mass_kg: f64,
     pub held_by: EffectorKind,
+    /// The grasp point in the piece's frame, where the material sets one.
+    grasp_offset: Option<Vec3>,
     body: RigidBodyHandle,
 }
 
@@ -43,9 +62,10 @@ impl Piece {
     /// Where the effector takes hold: the centre for a gripper, the top face's centre
     /// for a suction cup.
     pub fn grasp_offset(&self) -> Vec3 {
-        match self.held_by {
-            EffectorKind::Gripper => Vec3::ZERO,
-            EffectorKind::Suction => Vec3::new(0.0, 0.0, self.size[2] / 2.0),
+        match (self.grasp_offset, self.held_by) {
+            (Some(offset), _) => offset,
+            (None, EffectorKind::Gripper) => Vec3::ZERO,
+            (None, EffectorKind::Suction) => Vec3::new(0.0, 0.0, self.size[2] / 2.0),
         }
     }
 }
@@ -88,7 +108,7 @@ impl World {
     pub fn from_task(task: &TaskFile) -> Self {
         let mut physics = Physics::new();
         let mut fixtures = vec![Fixture {
-            name: "floor".into(),
+            name: FLOOR.into(),
             pose: Transform::from_translation(Vec3::new(0.0, 0.0, -FLOOR_THICKNESS_M / 2.0)),
             half_extents: Vec3::new(50.0, 50.0, FLOOR_THICKNESS_M / 2.0),
         }];
@@ -126,6 +146,7 @@ impl World {
                     size: material.size,
                     mass_kg: material.mass_kg,
                     held_by: material.held_by,
+                    grasp_offset: material.grasp_offset.map(Vec3::from),
                     body,
                 })
             })
@@ -197,12 +218,60 @@ impl World {
         }
     }
 
-    /// The tool lets go: the piece falls and the world settles. Returns its name.
-    pub fn release(&mut self) -> Option<String> {
+    /// The tool lets go: the piece falls and the world settles. Returns its name and
+    /// how far it moved while settling, metres (a supported piece barely moves).
+    pub fn release(&mut self) -> Option<(String, f64)> {
         let held = self.held.take()?;
+        let before = self.pieces[held.index].pose.position();
         self.physics.release(self.pieces[held.index].body);
         self.settle();
-        Some(self.pieces[held.index].name.clone())
+        let piece = &self.pieces[held.index];
+        Some((piece.name.clone(), piece.pose.position().distance(&before)))
+    }
+
+    /// Someone else (the person of a collaborative task) sets piece `index` down at
+    /// `pose`; the world settles.
+    pub fn set_down(&mut self, index: usize, pose: &Pose) {
+        let body = self.pieces[index].body;
+        self.physics.hold(body);
+        self.physics.place_held(body, &pose.transform());
+        self.physics.release(body);
+        self.settle();
+    }
+
+    /// The footprints on the floor of everything a wheeled base of `height` could
+    /// meet: tables, obstacles and loose pieces whose underside is below it.
+    pub fn footprints_below(&self, height: f64) -> Vec<crate::robot::base::Footprint> {
+        self.solid_boxes()
+            .filter(|(name, (low, _))| *name != FLOOR && low.z < height)
+            .map(|(name, (low, high))| Footprint { name: name.to_owned(), min: [low.x, low.y], max: [high.x, high.y] })
+            .collect()
+    }
+
+    /// Every fixture and every piece but the held one, with its world-frame bounds.
+    fn solid_boxes(&self) -> impl Iterator<Item = (&str, (Vec3, Vec3))> {
+        let held = self.held_index();
+        let fixtures = self.fixtures.iter().map(|f| (f.name.as_str(), box_bounds(&f.pose, f.half_extents)));
+        let pieces = self
+            .pieces
+            .iter()
+            .enumerate()
+            .filter(move |(i, _)| Some(*i) != held)
+            .map(|(_, p)| (p.name.as_str(), box_bounds(&p.pose.transform(), p.half_extents())));
+        fixtures.chain(pieces)
+    }
+
+    /// The highest surface under the rectangle of half extents `half` around `(x, y)`:
+    /// its height and what it is (the floor at 0 when nothing stands there).
+    pub fn surface_below(&self, x: f64, y: f64, half: [f64; 2], below_z: f64) -> (f64, String) {
+        let mut best = (0.0, FLOOR.to_owned());
+        for (name, (low, high)) in self.solid_boxes() {
+            let overlaps = low.x < x + half[0] && high.x > x - half[0] && low.y < y + half[1] && high.y > y - half[1];
+            if overlaps && high.z < below_z && high.z > best.0 {
+                best = (high.z, name.to_owned());
+            }
+        }
+        best
     }
 
     /// Runs physics until everything rests; updates the pieces' poses.

@@ -7,7 +7,7 @@ use rapier3d_f64::parry::query::intersection_test;
 use rapier3d_f64::parry::shape::Cuboid;
 
 use crate::geometry::{Pose, Vec3};
-use crate::robot::Robot;
+use crate::robot::{Robot, RobotType};
 use crate::sim::{Piece, World};
 use crate::task::Task;
 
@@ -39,9 +39,18 @@ pub fn check(task: &Task) -> Vec<Finding> {
             );
         }
     }
+    let stations: Vec<[f64; 2]> =
+        task.file.areas.iter().filter(|a| !a.table).map(|a| [a.center[0], a.center[1]]).collect();
+    if robot.robot_type() == RobotType::MobileManipulator && stations.is_empty() {
+        add(
+            "areas".into(),
+            "a mobile manipulator's task needs floor areas (table = false) where its base can stand".into(),
+        );
+    }
+    let unreachable = |pose: &Pose| unreachable(&robot, &stations, pose);
     for (index, object) in task.file.objects.iter().enumerate() {
         let grasp = world.grasp_pose(index);
-        if let Some(problem) = unreachable(&robot, &grasp) {
+        if let Some(problem) = unreachable(&grasp) {
             add(format!("object {}", object.name), format!("cannot be picked where it lies: {problem}"));
         }
         let original = Pose::from_array(object.pose);
@@ -58,7 +67,7 @@ pub fn check(task: &Task) -> Vec<Finding> {
         let goal = Pose::from_array(target.pose);
         let offset = piece.grasp_offset();
         let place = Pose { z: goal.z + offset.z, ..goal };
-        if let Some(problem) = unreachable(&robot, &place) {
+        if let Some(problem) = unreachable(&place) {
             add(format!("target {} ({})", target.order, target.object), format!("cannot be placed: {problem}"));
         }
     }
@@ -78,9 +87,19 @@ fn overlap(a: &Piece, b: &Piece) -> bool {
     intersection_test(&a.pose.transform(), &shrunk(a), &b.pose.transform(), &shrunk(b)).is_ok_and(|r| r.intersecting)
 }
 
-/// Why the tool cannot reach `pose` and the point straight above it, if it cannot.
-fn unreachable(robot: &Robot, pose: &Pose) -> Option<String> {
-    [(*pose, ""), (pose.raised(APPROACH_HEIGHT_M), " (0.3 m above it)")]
-        .into_iter()
-        .find_map(|(point, where_)| robot.joints_for(&point).err().map(|e| format!("{}{where_}", e.message)))
+/// Why the tool cannot reach `pose` and the point straight above it, if it cannot: a
+/// mobile manipulator may reach it from any of the `stations` its base can stand at.
+fn unreachable(robot: &Robot, stations: &[[f64; 2]], pose: &Pose) -> Option<String> {
+    [(*pose, ""), (pose.raised(APPROACH_HEIGHT_M), " (0.3 m above it)")].into_iter().find_map(|(point, where_)| {
+        if robot.robot_type() != RobotType::MobileManipulator {
+            return robot.can_reach(&point).err().map(|e| format!("{}{where_}", e.message));
+        }
+        let mut standing = robot.clone();
+        let reached = stations.iter().any(|[x, y]| {
+            standing.base.x = *x;
+            standing.base.y = *y;
+            standing.can_reach(&point).is_ok()
+        });
+        (!reached).then(|| format!("no floor area puts it within the arm's reach{where_}"))
+    })
 }

@@ -6,7 +6,10 @@ mod conditions;
 mod schema;
 
 pub use conditions::{ConditionCheck, ConditionOutcome, evaluate};
-pub use schema::{Area, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, Target, TaskFile, Workspace};
+pub use schema::{
+    Area, Collaboration, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, PersonStep, Target, TaskFile,
+    Workspace,
+};
 
 use std::path::{Path, PathBuf};
 
@@ -29,6 +32,9 @@ impl Task {
         let mut robot = RobotDescription::load(&relative_to(path, &file.robot))?;
         if let Some(tool) = &file.tool {
             robot.tool = ToolSection::load(&relative_to(path, tool))?;
+        }
+        if let Some(base) = file.robot_base {
+            robot.robot.base = base;
         }
         Ok(Self { path: path.to_path_buf(), file, robot })
     }

@@ -15,6 +15,9 @@ pub struct TaskFile {
     pub title: String,
     /// The robot file, relative to the task file.
     pub robot: String,
+    /// Where the robot starts instead of its file's `base`: the arm's mount for a mobile
+    /// manipulator, the landing spot for a UAV, metres.
+    pub robot_base: Option<[f64; 3]>,
     /// A tool file (relative to the task file) fitted instead of the robot's own.
     pub tool: Option<String>,
     /// The reference program, relative to the task file.
@@ -33,6 +36,29 @@ pub struct TaskFile {
     pub objects: Vec<ObjectSpec>,
     pub targets: Vec<Target>,
     pub conditions: Vec<Condition>,
+    /// A person who works in the cell too (task 5).
+    pub collaboration: Option<Collaboration>,
+}
+
+/// A person who places some pieces of the structure themselves, step by step: each
+/// `wait_for_signal()` of the robot lets them do their next step in their zone.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Collaboration {
+    /// The box the person works in, centre and extent along X, Y, Z, metres.
+    pub zone_center: [f64; 3],
+    pub zone_size: [f64; 3],
+    pub steps: Vec<PersonStep>,
+}
+
+/// One step of the person's work.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PersonStep {
+    /// The pieces the person places at their targets in this step.
+    pub places: Vec<String>,
+    /// How long the step takes them, seconds.
+    pub duration_s: f64,
 }
 
 /// A named region: storage, assembly plane.
@@ -84,6 +110,9 @@ pub struct Material {
     pub mass_kg: f64,
     /// The effector that can hold it.
     pub held_by: EffectorKind,
+    /// Where the effector takes hold, in the piece's frame, metres: by default its centre
+    /// for a gripper, the middle of its top face for a suction cup.
+    pub grasp_offset: Option<[f64; 3]>,
 }
 
 /// One piece in storage.
@@ -186,6 +215,29 @@ impl TaskFile {
                 return Err((format!("targets[{i}].order"), format!("order {} appears twice", target.order)));
             }
             finite(&format!("targets[{i}].pose"), &target.pose)?;
+        }
+        if let Some(collaboration) = &self.collaboration {
+            finite("collaboration.zone_center", &collaboration.zone_center)?;
+            positive("collaboration.zone_size", &collaboration.zone_size)?;
+            for (i, step) in collaboration.steps.iter().enumerate() {
+                for name in &step.places {
+                    if !self.targets.iter().any(|t| &t.object == name) {
+                        return Err((
+                            format!("collaboration.steps[{i}].places"),
+                            format!("`{name}` is not an object of [[targets]]"),
+                        ));
+                    }
+                }
+                positive(&format!("collaboration.steps[{i}].duration_s"), &[step.duration_s])?;
+            }
+        }
+        if let Some(base) = &self.robot_base {
+            finite("robot_base", base)?;
+        }
+        for (i, material) in self.materials.iter().enumerate() {
+            if let Some(offset) = &material.grasp_offset {
+                finite(&format!("materials[{i}].grasp_offset"), offset)?;
+            }
         }
         let mut ids = HashSet::new();
         for (i, condition) in self.conditions.iter().enumerate() {

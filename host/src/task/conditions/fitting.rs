@@ -50,7 +50,7 @@ pub fn alternating_sides(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutc
     let sides: Vec<(String, Option<String>, Option<u32>)> = trace
         .iter()
         .filter_map(|e| match &e.effect {
-            Some(Effect::Released { object }) => Some((object.clone(), side_of(object), e.line)),
+            Some(Effect::Released { object, .. }) => Some((object.clone(), side_of(object), e.line)),
             _ => None,
         })
         .collect();

@@ -1,8 +1,11 @@
 //! Condition checkers: each reads the action trace and the final world and says
 //! whether its condition holds, and why not.
 
+mod collaboration;
 mod fitting;
+mod flight;
 mod grasping;
+mod motions;
 mod placement;
 
 use serde::Deserialize;
@@ -73,6 +76,34 @@ pub enum ConditionCheck {
         #[serde(default = "default_gap_tolerance_mm")]
         tolerance_mm: f64,
     },
+    /// The UAV takes off before its first flight and lands after its last.
+    TakeOffFirstLandLast,
+    /// Carrying a piece sideways, its underside stays `clearance_m` above the finished
+    /// structure's top.
+    CarryAltitude { clearance_m: f64 },
+    /// No piece heavier than the payload is lifted (no grasp refused for its mass).
+    WithinPayload,
+    /// The robot waits for the person's signal before each of its placements.
+    SignalBeforePlacements,
+    /// The robot is never in the person's zone while they work.
+    ClearOfPersonZone,
+    /// Each piece is held until it is supported: let go, it moves at most `max_settle_mm`.
+    SupportedOnRelease {
+        #[serde(default = "default_settle_mm")]
+        max_settle_mm: f64,
+    },
+    /// Each piece goes up through the plane at `plane_z_m` tilted by at least
+    /// `min_tilt_deg`, and is let go level.
+    TiltedInsertion { plane_z_m: f64, min_tilt_deg: f64 },
+    /// The motions right before each placement use these modes, in order ("move",
+    /// "slide", "lift", "move_joints", "navigate", "fly").
+    PlacementMotions { modes: Vec<String> },
+    /// Before the base drives with a piece, the grasp is checked with is_holding().
+    GraspCheckedBeforeDriving,
+}
+
+fn default_settle_mm() -> f64 {
+    1.0
 }
 
 fn default_gap_tolerance_mm() -> f64 {
@@ -83,7 +114,13 @@ impl ConditionCheck {
     /// Whether a failure of this check repeats errors the trace already reports (the
     /// refused actions), so that it must not be counted a second time.
     pub fn mirrors_refusals(&self) -> bool {
-        matches!(self, ConditionCheck::NoRefusedActions | ConditionCheck::NoCollisions)
+        matches!(
+            self,
+            ConditionCheck::NoRefusedActions
+                | ConditionCheck::NoCollisions
+                | ConditionCheck::ClearOfPersonZone
+                | ConditionCheck::WithinPayload
+        )
     }
 }
 
@@ -165,6 +202,19 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::AlternatingSides => fitting::alternating_sides(task, trace),
         ConditionCheck::TargetYaw { tolerance_deg } => placement::target_yaw(task, cell, *tolerance_deg),
         ConditionCheck::JointGaps { gap_mm, tolerance_mm } => placement::joint_gaps(task, cell, *gap_mm, *tolerance_mm),
+        ConditionCheck::TakeOffFirstLandLast => flight::take_off_first_land_last(cell),
+        ConditionCheck::CarryAltitude { clearance_m } => flight::carry_altitude(task, cell, *clearance_m),
+        ConditionCheck::WithinPayload => flight::within_payload(cell),
+        ConditionCheck::SignalBeforePlacements => collaboration::signal_before_placements(trace),
+        ConditionCheck::ClearOfPersonZone => collaboration::clear_of_person_zone(trace),
+        ConditionCheck::SupportedOnRelease { max_settle_mm } => {
+            collaboration::supported_on_release(trace, *max_settle_mm)
+        }
+        ConditionCheck::TiltedInsertion { plane_z_m, min_tilt_deg } => {
+            motions::tilted_insertion(trace, *plane_z_m, *min_tilt_deg)
+        }
+        ConditionCheck::PlacementMotions { modes } => motions::placement_motions(trace, modes),
+        ConditionCheck::GraspCheckedBeforeDriving => motions::grasp_checked_before_driving(trace),
     }
 }
 
@@ -176,7 +226,7 @@ fn pieces_at_targets(
     angle_tolerance_deg: f64,
 ) -> ConditionOutcome {
     let released =
-        |name: &str| trace.iter().any(|e| matches!(&e.effect, Some(Effect::Released { object }) if object == name));
+        |name: &str| trace.iter().any(|e| matches!(&e.effect, Some(Effect::Released { object, .. }) if object == name));
     let mut misses = Vec::new();
     let mut misplaced = false;
     for target in &task.targets {
@@ -225,7 +275,7 @@ fn placed_in_order(task: &TaskFile, trace: &[TraceEntry]) -> ConditionOutcome {
     let releases: Vec<(&str, Option<u32>)> = trace
         .iter()
         .filter_map(|e| match &e.effect {
-            Some(Effect::Released { object }) => Some((object.as_str(), e.line)),
+            Some(Effect::Released { object, .. }) => Some((object.as_str(), e.line)),
             _ => None,
         })
         .collect();
@@ -281,7 +331,7 @@ fn no_collisions(trace: &[TraceEntry]) -> ConditionOutcome {
 fn handling_events(trace: &[TraceEntry]) -> impl Iterator<Item = (usize, &'static str, &str, Pose)> {
     trace.iter().enumerate().filter_map(|(i, e)| match &e.effect {
         Some(Effect::Grasped { object }) => Some((i, "grasp", object.as_str(), e.tool_after)),
-        Some(Effect::Released { object }) => Some((i, "release", object.as_str(), e.tool_after)),
+        Some(Effect::Released { object, .. }) => Some((i, "release", object.as_str(), e.tool_after)),
         _ => None,
     })
 }
@@ -298,7 +348,7 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
         let retreat = trace[index + 1..].iter().find(|e| e.is_motion());
         match approach {
             Some(m)
-                if matches!(m.action, crate::action::Action::MoveTo(_))
+                if m.is_straight()
                     && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
             Some(m) => {
                 // The motion at fault is the one that ended where the approach began.
@@ -313,7 +363,7 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
         }
         match retreat {
             Some(m)
-                if matches!(m.action, crate::action::Action::MoveTo(_))
+                if m.is_straight()
                     && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
             Some(m) => {
                 first_line = first_line.or(m.line);
@@ -358,7 +408,7 @@ fn describe_end(motion: &TraceEntry, at: &Pose) -> String {
 fn relative(motion: &TraceEntry, point: &Pose, at: &Pose) -> String {
     let (dx, dy, dz) = (point.x - at.x, point.y - at.y, point.z - at.z);
     let how =
-        if matches!(motion.action, crate::action::Action::MoveTo(_)) { "a straight move" } else { "a joint move" };
+        if motion.is_straight() { "a straight move" } else { "a joint move" };
     format!("{dz:+.3} m vertically and {:.3} m sideways ({how})", (dx * dx + dy * dy).sqrt())
 }
 

@@ -13,7 +13,7 @@ pub fn released_only_at_targets(task: &TaskFile, cell: &Cell, tolerance_mm: f64)
     let mut first_line = None;
     let mut releases = 0;
     for (i, entry) in cell.trace().iter().enumerate() {
-        let Some(Effect::Released { object }) = &entry.effect else { continue };
+        let Some(Effect::Released { object, .. }) = &entry.effect else { continue };
         releases += 1;
         let target = task.targets.iter().find(|t| &t.object == object);
         let index = world.pieces.iter().position(|p| &p.name == object);

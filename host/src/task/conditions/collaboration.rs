@@ -1,0 +1,69 @@
+//! Checkers of human–robot collaboration: the robot waits for the person's signal
+//! before each of its placements, stays out of their zone while they work, and holds
+//! each piece until it is supported.
+
+use super::{ConditionOutcome, summarize};
+use crate::action::{Action, ActionErrorKind};
+use crate::cell::trace::{Effect, TraceEntry};
+
+/// Every release by the robot follows a signal received since its previous release.
+pub fn signal_before_placements(trace: &[TraceEntry]) -> ConditionOutcome {
+    let mut signalled = false;
+    let (mut problems, mut first_line, mut placements) = (Vec::new(), None, 0);
+    for (index, entry) in trace.iter().enumerate() {
+        match &entry.effect {
+            Some(Effect::Signalled { .. }) => signalled = true,
+            Some(Effect::Released { object, .. }) => {
+                placements += 1;
+                if !signalled {
+                    first_line = first_line.or(entry.line);
+                    problems.push(format!("{object} was placed (action {index}) without waiting for the person's signal"));
+                }
+                signalled = false;
+            }
+            _ => {}
+        }
+    }
+    match (problems.is_empty(), placements) {
+        (true, 0) => ConditionOutcome::not_reached("the robot placed nothing"),
+        (true, _) => ConditionOutcome::met(format!("each of {placements} placements came after a signal")),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
+    }
+}
+
+/// No hand-over to the person was refused because the robot was in their zone.
+pub fn clear_of_person_zone(trace: &[TraceEntry]) -> ConditionOutcome {
+    let refused = trace.iter().enumerate().find(|(_, e)| {
+        e.action == Action::WaitForSignal && e.outcome.as_ref().is_err_and(|error| error.kind == ActionErrorKind::Collision)
+    });
+    match refused {
+        Some((index, entry)) => ConditionOutcome::violated(format!(
+            "action {index}: {}",
+            entry.outcome.as_ref().err().map_or_else(String::new, |error| error.message.clone())
+        ))
+        .at(entry.line),
+        None => ConditionOutcome::met("the robot was out of the person's zone whenever they worked"),
+    }
+}
+
+/// Every piece the robot let go stayed where it was let go (within `max_settle_mm`):
+/// it was held until something supported it.
+pub fn supported_on_release(trace: &[TraceEntry], max_settle_mm: f64) -> ConditionOutcome {
+    let (mut problems, mut first_line, mut releases) = (Vec::new(), None, 0);
+    for (index, entry) in trace.iter().enumerate() {
+        if let Some(Effect::Released { object, settled_mm }) = &entry.effect {
+            releases += 1;
+            if *settled_mm > max_settle_mm {
+                first_line = first_line.or(entry.line);
+                problems.push(format!(
+                    "{object} moved {settled_mm:.1} mm after it was let go (action {index}): it was not supported"
+                ));
+            }
+        }
+    }
+    match (problems.is_empty(), releases) {
+        (true, 0) => ConditionOutcome::not_reached("the robot let go of nothing"),
+        (true, _) => ConditionOutcome::met(format!("{releases} pieces let go, none moved more than {max_settle_mm} mm")),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
+    }
+}

@@ -1,0 +1,102 @@
+//! Checkers of the UAV's flight rules: take off first and land last, carry pieces
+//! above the structure, and stay within the payload.
+
+use super::{ConditionOutcome, summarize};
+use crate::action::{Action, ActionErrorKind};
+use crate::cell::Cell;
+use crate::cell::trace::Effect;
+use crate::geometry::Pose;
+use crate::task::TaskFile;
+
+/// Horizontal travel below which a flight counts as a vertical approach or retreat, metres.
+const VERTICAL_ONLY_M: f64 = 0.01;
+
+/// The robot's first motion is a take-off and its last a landing.
+pub fn take_off_first_land_last(cell: &Cell) -> ConditionOutcome {
+    let trace = cell.trace();
+    let mut motions = trace.iter().filter(|e| e.is_motion());
+    let (first, last) = (motions.next(), trace.iter().rev().find(|e| e.is_motion()));
+    match first {
+        None => ConditionOutcome::not_reached("the UAV never moved"),
+        Some(first) if first.action != Action::TakeOff => {
+            ConditionOutcome::violated(format!("the first motion was {}(), not take_off()", first.action.name()))
+                .at(first.line)
+        }
+        Some(_) => match last {
+            Some(last) if last.action == Action::Land && !cell.robot.airborne => {
+                ConditionOutcome::met("took off before its first flight and landed after the last")
+            }
+            Some(last) => {
+                let ended = if cell.robot.airborne { "still in the air" } else { "on the ground" };
+                ConditionOutcome::violated(format!(
+                    "the last motion was {}(), not land(); the run ended with the UAV {ended}",
+                    last.action.name()
+                ))
+                .at(last.line)
+            }
+            None => ConditionOutcome::not_reached("the UAV never moved"),
+        },
+    }
+}
+
+/// Every flight that carries a piece sideways keeps the piece's underside at least
+/// `clearance_m` above the top of the finished structure.
+pub fn carry_altitude(task: &TaskFile, cell: &Cell, clearance_m: f64) -> ConditionOutcome {
+    let structure_top = task
+        .targets
+        .iter()
+        .filter_map(|t| {
+            let piece = cell.world.pieces.iter().find(|p| p.name == t.object)?;
+            Some(Pose::from_array(t.pose).z + piece.size[2] / 2.0)
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let floor = structure_top + clearance_m;
+    let mut holding: Option<String> = None;
+    let (mut problems, mut first_line, mut flights) = (Vec::new(), None, 0);
+    for (index, entry) in cell.trace().iter().enumerate() {
+        match &entry.effect {
+            Some(Effect::Grasped { object }) => holding = Some(object.clone()),
+            Some(Effect::Released { .. }) => holding = None,
+            _ => {}
+        }
+        let Some(object) = &holding else { continue };
+        if !(entry.outcome.is_ok() && matches!(entry.action, Action::FlyTo(_))) {
+            continue;
+        }
+        let (from, to) = (entry.tool_before, entry.tool_after);
+        if (to.x - from.x).hypot(to.y - from.y) <= VERTICAL_ONLY_M {
+            continue;
+        }
+        flights += 1;
+        let Some(piece) = cell.world.pieces.iter().find(|p| &p.name == object) else { continue };
+        // The tool holds the piece at its grasp point; the underside is below that.
+        let depth = piece.grasp_offset().z + piece.size[2] / 2.0;
+        let lowest = from.z.min(to.z) - depth;
+        if lowest < floor - 1e-6 {
+            first_line = first_line.or(entry.line);
+            problems.push(format!(
+                "action {index} flew {object} across with its underside at {lowest:.3} m, below {floor:.3} m (the structure's top {structure_top:.3} m + {clearance_m} m)"
+            ));
+        }
+    }
+    if problems.is_empty() {
+        ConditionOutcome::met(format!("{flights} carrying flights, each above {floor:.3} m"))
+    } else {
+        ConditionOutcome::violated(summarize(&problems)).at(first_line)
+    }
+}
+
+/// No grasp was refused for exceeding the payload.
+pub fn within_payload(cell: &Cell) -> ConditionOutcome {
+    let refused = cell.trace().iter().find(|e| {
+        matches!(e.action, Action::CloseGripper | Action::TurnOnSuctionPump)
+            && e.outcome.as_ref().is_err_and(|error| error.kind == ActionErrorKind::LimitExceeded)
+    });
+    match refused {
+        Some(entry) => ConditionOutcome::violated(
+            entry.outcome.as_ref().err().map_or_else(String::new, |error| error.message.clone()),
+        )
+        .at(entry.line),
+        None => ConditionOutcome::met(format!("every lift within the {} kg payload", cell.robot.payload_limit_kg())),
+    }
+}

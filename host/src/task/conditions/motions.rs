@@ -1,0 +1,123 @@
+//! Checkers of how motions are made: the motion modes before each placement, the
+//! tilted insertion through a grid, and the grasp check before driving with a load.
+
+use super::{ConditionOutcome, handling_events, summarize};
+use crate::action::Action;
+use crate::cell::trace::{Effect, TraceEntry};
+
+/// The mode name of a motion, as task files write it.
+pub fn mode_of(action: &Action) -> Option<&'static str> {
+    match action {
+        Action::MoveTo(_) => Some("move"),
+        Action::SlideTo(_) => Some("slide"),
+        Action::LiftTo(_) => Some("lift"),
+        Action::MoveJoints(_) | Action::GoHome => Some("move_joints"),
+        Action::NavigateTo(_) => Some("navigate"),
+        Action::FlyTo(_) | Action::TakeOff | Action::Land => Some("fly"),
+        _ => None,
+    }
+}
+
+/// The motions right before each release are, in order, `modes`.
+pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOutcome {
+    let (mut problems, mut first_line, mut placements) = (Vec::new(), None, 0);
+    for (index, what, object, _) in handling_events(trace) {
+        if what != "release" {
+            continue;
+        }
+        placements += 1;
+        let mut before: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).take(modes.len()).collect();
+        before.reverse();
+        let used: Vec<&str> = before.iter().filter_map(|e| mode_of(&e.action)).collect();
+        if used != modes.iter().map(String::as_str).collect::<Vec<_>>() {
+            first_line = first_line.or(before.first().and_then(|e| e.line)).or(trace[index].line);
+            problems.push(format!(
+                "{object} (action {index}) was placed after {}, not {}",
+                used.join(" → "),
+                modes.join(" → ")
+            ));
+        }
+    }
+    match (problems.is_empty(), placements) {
+        (true, 0) => ConditionOutcome::not_reached("nothing was placed"),
+        (true, _) => ConditionOutcome::met(format!("each of {placements} placements made by {}", modes.join(" → "))),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
+    }
+}
+
+/// The tool's tilt from level (its pitch or roll, whichever is larger), degrees.
+fn tilt_deg(pose: &crate::geometry::Pose) -> f64 {
+    pose.pitch.abs().max(pose.roll.abs()).to_degrees()
+}
+
+/// Every placed piece crossed the plane at `plane_z_m` upwards tilted by at least
+/// `min_tilt_deg`, and was level when let go.
+pub fn tilted_insertion(trace: &[TraceEntry], plane_z_m: f64, min_tilt_deg: f64) -> ConditionOutcome {
+    let (mut problems, mut first_line, mut placements) = (Vec::new(), None, 0);
+    let mut crossings: Vec<f64> = Vec::new();
+    for (index, entry) in trace.iter().enumerate() {
+        match &entry.effect {
+            Some(Effect::Grasped { .. }) => crossings.clear(),
+            Some(Effect::Released { object, .. }) => {
+                placements += 1;
+                let level = tilt_deg(&entry.tool_after) <= 2.0;
+                match crossings.iter().copied().reduce(f64::min) {
+                    Some(tilt) if tilt >= min_tilt_deg && level => {}
+                    Some(tilt) if tilt >= min_tilt_deg => {
+                        first_line = first_line.or(entry.line);
+                        problems.push(format!("{object} (action {index}) was let go tilted, not levelled"));
+                    }
+                    Some(tilt) => {
+                        first_line = first_line.or(entry.line);
+                        problems.push(format!(
+                            "{object} went up through the grid plane tilted only {tilt:.1}°, at least {min_tilt_deg}° is needed"
+                        ));
+                    }
+                    None => problems.push(format!("{object} (action {index}) never went up through the grid plane")),
+                }
+                crossings.clear();
+            }
+            _ => {}
+        }
+        if entry.is_motion() && entry.tool_before.z < plane_z_m && entry.tool_after.z > plane_z_m {
+            crossings.push(tilt_deg(&entry.tool_before).min(tilt_deg(&entry.tool_after)));
+        }
+    }
+    match (problems.is_empty(), placements) {
+        (true, 0) => ConditionOutcome::not_reached("nothing was placed"),
+        (true, _) => ConditionOutcome::met(format!(
+            "each of {placements} pieces passed the grid tilted at least {min_tilt_deg}° and was levelled"
+        )),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
+    }
+}
+
+/// Before the base drives with a piece, the grasp was checked (is_holding) since the piece
+/// was taken.
+pub fn grasp_checked_before_driving(trace: &[TraceEntry]) -> ConditionOutcome {
+    let (mut holding, mut checked) = (None::<String>, false);
+    let (mut problems, mut first_line, mut drives) = (Vec::new(), None, 0);
+    for (index, entry) in trace.iter().enumerate() {
+        match &entry.effect {
+            Some(Effect::Grasped { object }) => (holding, checked) = (Some(object.clone()), false),
+            Some(Effect::Released { .. }) => holding = None,
+            _ => {}
+        }
+        if entry.action == Action::IsHolding {
+            checked = true;
+        }
+        if let (Some(object), true) = (&holding, entry.outcome.is_ok() && matches!(entry.action, Action::NavigateTo(_)))
+        {
+            drives += 1;
+            if !checked {
+                first_line = first_line.or(entry.line);
+                problems.push(format!("the base drove with {object} (action {index}) before the grasp was checked"));
+            }
+        }
+    }
+    match (problems.is_empty(), drives) {
+        (true, 0) => ConditionOutcome::not_reached("the base never drove with a piece"),
+        (true, _) => ConditionOutcome::met(format!("{drives} loaded drives, each after a grasp check")),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
+    }
+}
