@@ -7,7 +7,7 @@ pub mod trace;
 use crate::action::{Action, ActionError, ActionErrorKind, ActionValue};
 use crate::geometry::{Pose, Position, Vec3, wrap_angle};
 use crate::policy;
-use crate::robot::base::{PathError, plan_path};
+use crate::robot::base::{PathError, RobotExtent, blocked_regions, plan_path};
 use crate::robot::{ContactMode, EffectorKind, Plan, Robot, energy};
 use crate::sim::{FLOOR, World};
 use crate::task::{PersonStep, Task};
@@ -214,8 +214,16 @@ impl Cell {
             return Err(self.robot.not_a("mobile manipulator", "navigate_to"));
         };
         let start = [self.robot.base.x, self.robot.base.y];
-        let half = base.footprint_m.map(|v| v / 2.0);
-        let obstacles = self.world.footprints_below(base.height_m);
+        let bodies = policy::collision::robot_bodies(&self.robot, &self.robot.configuration(), &self.world);
+        let centre = self.robot.base.with_z(0.0);
+        let parts = policy::collision::bounding_boxes(&bodies, policy::collision::BASE)
+            .into_iter()
+            .map(|(low, high)| (low - centre, high - centre))
+            .collect();
+        let extent = RobotExtent { base_half: base.footprint_m.map(|v| v / 2.0), deck_height: base.height_m, parts };
+        let scene = self.world.solid_boxes().filter(|(name, _)| *name != FLOOR);
+        let obstacles = blocked_regions(scene, &extent);
+        let half = [0.0, 0.0];
         let unreachable = |message: String| ActionError::new(ActionErrorKind::Unreachable, message);
         let legs = plan_path(start, [goal.x, goal.y], half, base.clearance_m, base.grid_m, &obstacles).map_err(
             |error| match error {
@@ -225,7 +233,7 @@ impl Cell {
                 )),
                 PathError::StartBlocked(name) => ActionError::new(
                     ActionErrorKind::Collision,
-                    format!("the base stands against {name} and cannot move away from it"),
+                    format!("the robot touches {name} where it stands (its base, or its arm or load at that height); lift the arm clear before driving"),
                 ),
                 PathError::NoPath => unreachable(format!(
                     "no collision-free way for the base from [{:.3}, {:.3}] to [{:.3}, {:.3}]",
@@ -322,6 +330,11 @@ impl Cell {
         for name in &step.places {
             let index = self.world.piece_index(name)?;
             if let Some((_, _, pose)) = self.targets.iter().find(|(_, object, _)| object == name) {
+                if let Some(other) = self.world.occupant_of(index, pose) {
+                    return Err(not_supported(format!(
+                        "wait_for_signal(): the person cannot lay {name}: {other} lies in its place"
+                    )));
+                }
                 self.world.set_down(index, pose);
                 placed.push(name.clone());
             }

@@ -23,7 +23,7 @@ const PALM_THICKNESS_M: f64 = 0.04;
 /// The arm's turning column, standing on the floor or on the base's deck.
 const ARM_COLUMN: &str = "robot base";
 /// A mobile manipulator's wheeled platform.
-const BASE: &str = "mobile base";
+pub const BASE: &str = "mobile base";
 
 /// One solid body with a name for messages.
 pub struct Body {
@@ -149,6 +149,11 @@ fn tool_bodies(robot: &Robot, tool: &Transform, world: &World) -> Vec<Body> {
             vec![Body::cuboid("suction cup", at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0)), shrunk(cup_half))]
         }
     }
+}
+
+/// The bounding box (lowest and highest corner) of every body but the one named `except`.
+pub fn bounding_boxes(bodies: &[Body], except: &str) -> Vec<(Vec3, Vec3)> {
+    bodies.iter().filter(|b| b.name != except).map(|body| (body.aabb.mins, body.aabb.maxs)).collect()
 }
 
 /// The first robot body that reaches into the box at `center` with half extents `half`.

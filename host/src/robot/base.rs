@@ -13,6 +13,7 @@ use std::collections::{BinaryHeap, HashMap};
 
 use serde::Deserialize;
 
+use crate::geometry::Vec3;
 use crate::robot::description::{fraction, positive};
 use crate::robot::motion::trapezoid_duration;
 
@@ -84,6 +85,45 @@ pub struct Footprint {
     pub max: [f64; 2],
 }
 
+/// What the robot occupies around its base's centre: the base's own box up to its deck,
+/// and a box around each part above it (arm links, tool, held piece), as they are now.
+#[derive(Clone, Debug)]
+pub struct RobotExtent {
+    pub base_half: [f64; 2],
+    pub deck_height: f64,
+    /// Lowest and highest corner of each part's box relative to the base's centre (Z absolute).
+    pub parts: Vec<(Vec3, Vec3)>,
+}
+
+/// The places the base's centre must not enter: each box of the scene (lowest and
+/// highest corner) grown by the part of the robot at its height (the base below the
+/// deck, each part of the arm and the load wherever their heights overlap). The robot
+/// only translates, so the union of these regions is exact for its boxes.
+pub fn blocked_regions<'a>(
+    boxes: impl Iterator<Item = (&'a str, (Vec3, Vec3))>,
+    extent: &RobotExtent,
+) -> Vec<Footprint> {
+    let mut regions = Vec::new();
+    for (name, (low, high)) in boxes {
+        if low.z < extent.deck_height {
+            let half = extent.base_half;
+            regions.push(Footprint {
+                name: name.to_owned(),
+                min: [low.x - half[0], low.y - half[1]],
+                max: [high.x + half[0], high.y + half[1]],
+            });
+        }
+        for (part_low, part_high) in extent.parts.iter().filter(|(l, h)| low.z < h.z && high.z > l.z) {
+            regions.push(Footprint {
+                name: name.to_owned(),
+                min: [low.x - part_high.x, low.y - part_high.y],
+                max: [high.x - part_low.x, high.y - part_low.y],
+            });
+        }
+    }
+    regions
+}
+
 pub fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (b[0] - a[0]).hypot(b[1] - a[1])
 }
@@ -99,7 +139,8 @@ pub enum PathError {
 }
 
 /// The corner points of a collision-free way from `start` to `goal` for a base of
-/// `half` extents, keeping `clearance` from every footprint.
+/// `half` extents, keeping `clearance` from every footprint (pass a zero `half` for
+/// regions already grown by the robot, see [`blocked_regions`]).
 pub fn plan_path(
     start: [f64; 2],
     goal: [f64; 2],

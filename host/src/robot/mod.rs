@@ -504,7 +504,7 @@ mod tests {
             let back = arm.chain.forward(&solved);
             assert!((back.translation - flange.translation).length() < 1e-9, "{q:?}");
             let (a, b) = (crate::geometry::Mat3::from_quat(back.rotation), crate::geometry::Mat3::from_quat(flange.rotation));
-            assert!(a.abs_diff_eq(b, 1e-9), "{q:?}");
+            assert!(a.abs_diff_eq(b, 1e-9), "{q:?}: {a:?} vs {b:?}");
             checked += 1;
         }
         assert_eq!(checked, 200);

@@ -88,6 +88,10 @@ fn pose_error(target: &Transform, tip: &Transform) -> Vector6<f64> {
     if turn.w < 0.0 {
         turn = -turn;
     }
-    let r = turn.to_scaled_axis();
+    // The rotation vector 2·atan2(|v|, w)·v/|v|, exact for tiny angles too (an acos of w
+    // would lose them).
+    let v = Vec3::new(turn.x, turn.y, turn.z);
+    let n = v.length();
+    let r = if n < 1e-12 { v * 2.0 } else { v * (2.0 * n.atan2(turn.w) / n) };
     Vector6::new(p.x, p.y, p.z, r.x, r.y, r.z)
 }

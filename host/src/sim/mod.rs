@@ -10,12 +10,19 @@ use rapier3d_f64::prelude::RigidBodyHandle;
 use crate::action::ActionError;
 use crate::geometry::{Pose, Position, Transform, Vec3};
 use crate::robot::EffectorKind;
-use crate::robot::base::Footprint;
 use crate::task::TaskFile;
 use physics::Physics;
 
 /// The floor's name as fixtures and messages give it.
 pub const FLOOR: &str = "floor";
+
+/// Whether two boxes share more than a touching face (1 mm).
+pub fn boxes_overlap(a: &Transform, a_half: Vec3, b: &Transform, b_half: Vec3) -> bool {
+    use rapier3d_f64::parry::query::intersection_test;
+    use rapier3d_f64::parry::shape::Cuboid;
+    let shrunk = |half: Vec3| Cuboid::new((half - Vec3::splat(0.001)).max(Vec3::splat(1e-4)));
+    intersection_test(a, &shrunk(a_half), b, &shrunk(b_half)).is_ok_and(|r| r.intersecting)
+}
 
 /// The world-frame bounds (lowest and highest corner) of a box.
 fn box_bounds(pose: &Transform, half: Vec3) -> (Vec3, Vec3) {
@@ -229,6 +236,18 @@ impl World {
         Some((piece.name.clone(), piece.pose.position().distance(&before)))
     }
 
+    /// Another piece (not the held one) that overlaps piece `index` put at `pose` by more
+    /// than a millimetre.
+    pub fn occupant_of(&self, index: usize, pose: &Pose) -> Option<&str> {
+        let (at, half) = (pose.transform(), self.pieces[index].half_extents());
+        self.pieces
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != index && Some(*i) != self.held_index())
+            .find(|(_, other)| boxes_overlap(&at, half, &other.pose.transform(), other.half_extents()))
+            .map(|(_, other)| other.name.as_str())
+    }
+
     /// Someone else (the person of a collaborative task) sets piece `index` down at
     /// `pose`; the world settles.
     pub fn set_down(&mut self, index: usize, pose: &Pose) {
@@ -239,17 +258,9 @@ impl World {
         self.settle();
     }
 
-    /// The footprints on the floor of everything a wheeled base of `height` could
-    /// meet: tables, obstacles and loose pieces whose underside is below it.
-    pub fn footprints_below(&self, height: f64) -> Vec<crate::robot::base::Footprint> {
-        self.solid_boxes()
-            .filter(|(name, (low, _))| *name != FLOOR && low.z < height)
-            .map(|(name, (low, high))| Footprint { name: name.to_owned(), min: [low.x, low.y], max: [high.x, high.y] })
-            .collect()
-    }
-
-    /// Every fixture and every piece but the held one, with its world-frame bounds.
-    fn solid_boxes(&self) -> impl Iterator<Item = (&str, (Vec3, Vec3))> {
+    /// Every fixture and every piece but the held one, with its world-frame bounds
+    /// (lowest and highest corner).
+    pub fn solid_boxes(&self) -> impl Iterator<Item = (&str, (Vec3, Vec3))> {
         let held = self.held_index();
         let fixtures = self.fixtures.iter().map(|f| (f.name.as_str(), box_bounds(&f.pose, f.half_extents)));
         let pieces = self
@@ -357,3 +368,4 @@ held_by = "gripper"
         assert!(world.pieces[0].pose.z < 0.3, "{:?}", world.pieces[0].pose);
     }
 }
+

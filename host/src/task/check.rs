@@ -1,18 +1,20 @@
 //! `mortar check`: what a task file needs beyond parsing to be solvable: every piece
-//! and every target within the robot's reach from above, the right effector for each
+//! and every target within the robot's reach, with its approach, the right effector for each
 //! material, pieces that rest on a table inside their area, and no two pieces in the
 //! same place.
 
-use rapier3d_f64::parry::query::intersection_test;
-use rapier3d_f64::parry::shape::Cuboid;
 
 use crate::geometry::{Pose, Vec3};
+use crate::task::ConditionCheck;
+use std::collections::HashSet;
+
 use crate::robot::{Robot, RobotType};
-use crate::sim::{Piece, World};
+use crate::sim::{Piece, World, boxes_overlap};
 use crate::task::Task;
 
-/// Height above a grasp pose the tool must also reach (the usual safe distance), metres.
-const APPROACH_HEIGHT_M: f64 = 0.3;
+/// How far back from a grasp pose the tool must also reach when the task sets no safe
+/// distance of its own (a short approach), metres.
+const DEFAULT_APPROACH_M: f64 = 0.1;
 /// How far a piece may float above or sink into its support and still rest on it, metres.
 const REST_TOLERANCE_M: f64 = 0.002;
 
@@ -47,10 +49,28 @@ pub fn check(task: &Task) -> Vec<Finding> {
             "a mobile manipulator's task needs floor areas (table = false) where its base can stand".into(),
         );
     }
-    let unreachable = |pose: &Pose| unreachable(&robot, &stations, pose);
+    let approach_m = task
+        .file
+        .conditions
+        .iter()
+        .find_map(|c| match c.check {
+            ConditionCheck::SafeApproachRetreat { distance_m, .. } => Some(distance_m),
+            _ => None,
+        })
+        .unwrap_or(DEFAULT_APPROACH_M);
+    let unreachable = |pose: &Pose| unreachable(&robot, &stations, pose, approach_m);
+    // The person of a collaborative task places some pieces; the robot never handles them.
+    let by_person: HashSet<&str> = task
+        .file
+        .collaboration
+        .iter()
+        .flat_map(|c| c.steps.iter().flat_map(|s| s.places.iter().map(String::as_str)))
+        .collect();
     for (index, object) in task.file.objects.iter().enumerate() {
         let grasp = world.grasp_pose(index);
-        if let Some(problem) = unreachable(&grasp) {
+        if !by_person.contains(object.name.as_str())
+            && let Some(problem) = unreachable(&grasp)
+        {
             add(format!("object {}", object.name), format!("cannot be picked where it lies: {problem}"));
         }
         let original = Pose::from_array(object.pose);
@@ -61,12 +81,9 @@ pub fn check(task: &Task) -> Vec<Finding> {
             );
         }
     }
-    for target in &task.file.targets {
+    for target in task.file.targets.iter().filter(|t| !by_person.contains(t.object.as_str())) {
         let Some(index) = task.file.objects.iter().position(|o| o.name == target.object) else { continue };
-        let piece = &world.pieces[index];
-        let goal = Pose::from_array(target.pose);
-        let offset = piece.grasp_offset();
-        let place = Pose { z: goal.z + offset.z, ..goal };
+        let place = world.grasp_pose_at(index, &Pose::from_array(target.pose));
         if let Some(problem) = unreachable(&place) {
             add(format!("target {} ({})", target.order, target.object), format!("cannot be placed: {problem}"));
         }
@@ -83,14 +100,18 @@ pub fn check(task: &Task) -> Vec<Finding> {
 
 /// Whether two pieces share more than a touching face (1 mm).
 fn overlap(a: &Piece, b: &Piece) -> bool {
-    let shrunk = |p: &Piece| Cuboid::new(p.half_extents() - Vec3::splat(0.001));
-    intersection_test(&a.pose.transform(), &shrunk(a), &b.pose.transform(), &shrunk(b)).is_ok_and(|r| r.intersecting)
+    boxes_overlap(&a.pose.transform(), a.half_extents(), &b.pose.transform(), b.half_extents())
 }
 
-/// Why the tool cannot reach `pose` and the point straight above it, if it cannot: a
+/// Why the tool cannot reach `pose` and its approach point, if it cannot: a
 /// mobile manipulator may reach it from any of the `stations` its base can stand at.
-fn unreachable(robot: &Robot, stations: &[[f64; 2]], pose: &Pose) -> Option<String> {
-    [(*pose, ""), (pose.raised(APPROACH_HEIGHT_M), " (0.3 m above it)")].into_iter().find_map(|(point, where_)| {
+fn unreachable(robot: &Robot, stations: &[[f64; 2]], pose: &Pose, approach_m: f64) -> Option<String> {
+    // The approach point lies back along the tool's axis: above a piece held from above,
+    // below one held from below.
+    let back = pose.transform() * Vec3::new(0.0, 0.0, approach_m);
+    let approach = Pose { x: back.x, y: back.y, z: back.z, ..*pose };
+    let where_ = format!(" ({approach_m} m back from it along the tool)");
+    [(*pose, String::new()), (approach, where_)].into_iter().find_map(|(point, where_)| {
         if robot.robot_type() != RobotType::MobileManipulator {
             return robot.can_reach(&point).err().map(|e| format!("{}{where_}", e.message));
         }

@@ -26,9 +26,11 @@ pub fn take_off_first_land_last(cell: &Cell) -> ConditionOutcome {
             Some(last) if last.action == Action::Land && !cell.robot.airborne => {
                 ConditionOutcome::met("took off before its first flight and landed after the last")
             }
+            // Unmet, but a run that stopped early did not get to its landing: counted
+            // only for a run that ended.
             Some(last) => {
                 let ended = if cell.robot.airborne { "still in the air" } else { "on the ground" };
-                ConditionOutcome::violated(format!(
+                ConditionOutcome::not_reached(format!(
                     "the last motion was {}(), not land(); the run ended with the UAV {ended}",
                     last.action.name()
                 ))

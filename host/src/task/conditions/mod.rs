@@ -28,6 +28,11 @@ pub enum ConditionCheck {
         #[serde(default = "default_angle_tolerance_deg")]
         angle_tolerance_deg: f64,
     },
+    /// Every piece of the target structure ends turned as its target (wherever it is).
+    PiecesOrientedAsTargets {
+        #[serde(default = "default_angle_tolerance_deg")]
+        angle_tolerance_deg: f64,
+    },
     /// The gripper is checked or opened before the first grasp.
     EffectorCheckedBeforeFirstGrasp,
     /// Pieces are released in the order of their assembly steps.
@@ -184,6 +189,9 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::PiecesAtTargets { tolerance_mm, angle_tolerance_deg } => {
             pieces_at_targets(task, trace, world, *tolerance_mm, *angle_tolerance_deg)
         }
+        ConditionCheck::PiecesOrientedAsTargets { angle_tolerance_deg } => {
+            pieces_at_targets(task, trace, world, f64::INFINITY, *angle_tolerance_deg)
+        }
         ConditionCheck::EffectorCheckedBeforeFirstGrasp => checked_before_first_grasp(trace),
         ConditionCheck::PlacedInAssemblyOrder => placed_in_order(task, trace),
         ConditionCheck::NoRefusedActions => no_refusals(trace),
@@ -242,10 +250,9 @@ fn pieces_at_targets(
         }
     }
     if misses.is_empty() {
-        ConditionOutcome::met(format!(
-            "all {} pieces within {tolerance_mm} mm and {angle_tolerance_deg}°",
-            task.targets.len()
-        ))
+        let within =
+            if tolerance_mm.is_finite() { format!("{tolerance_mm} mm and ") } else { String::new() };
+        ConditionOutcome::met(format!("all {} pieces within {within}{angle_tolerance_deg}°", task.targets.len()))
     } else if misplaced {
         ConditionOutcome::violated(summarize(&misses))
     } else {

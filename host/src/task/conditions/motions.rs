@@ -30,7 +30,9 @@ pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOut
         before.reverse();
         let used: Vec<&str> = before.iter().filter_map(|e| mode_of(&e.action)).collect();
         if used != modes.iter().map(String::as_str).collect::<Vec<_>>() {
-            first_line = first_line.or(before.first().and_then(|e| e.line)).or(trace[index].line);
+            // The line of the first motion made in the wrong mode.
+            let wrong = before.iter().zip(modes).find(|(e, mode)| mode_of(&e.action) != Some(mode.as_str()));
+            first_line = first_line.or(wrong.and_then(|(e, _)| e.line)).or(trace[index].line);
             problems.push(format!(
                 "{object} (action {index}) was placed after {}, not {}",
                 used.join(" → "),
@@ -45,9 +47,11 @@ pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOut
     }
 }
 
-/// The tool's tilt from level (its pitch or roll, whichever is larger), degrees.
+/// The tool's tilt from the vertical, degrees, whether it points down or up (a piece
+/// held from below has roll π): the angle between its axis, whose Z component is
+/// cos(pitch)·cos(roll), and the vertical.
 fn tilt_deg(pose: &crate::geometry::Pose) -> f64 {
-    pose.pitch.abs().max(pose.roll.abs()).to_degrees()
+    (pose.pitch.cos() * pose.roll.cos()).abs().min(1.0).acos().to_degrees()
 }
 
 /// Every placed piece crossed the plane at `plane_z_m` upwards tilted by at least

@@ -42,8 +42,9 @@ pub fn released_only_at_targets(task: &TaskFile, cell: &Cell, tolerance_mm: f64)
 /// must end `gap_mm` ± `tolerance_mm` apart edge to edge.
 pub fn joint_gaps(task: &TaskFile, cell: &Cell, gap_mm: f64, tolerance_mm: f64) -> ConditionOutcome {
     let world = &cell.world;
+    let placed = placed_pieces(cell.trace());
     let mut problems = Vec::new();
-    let mut joints = 0;
+    let (mut joints, mut unlaid) = (0, 0);
     for (i, a) in task.targets.iter().enumerate() {
         for b in &task.targets[i + 1..] {
             let (Some(pa), Some(pb)) =
@@ -59,6 +60,10 @@ pub fn joint_gaps(task: &TaskFile, cell: &Cell, gap_mm: f64, tolerance_mm: f64) 
             }) else {
                 continue;
             };
+            if !(placed.contains(a.object.as_str()) && placed.contains(b.object.as_str())) {
+                unlaid += 1;
+                continue;
+            }
             joints += 1;
             let centres = [pb.pose.x - pa.pose.x, pb.pose.y - pa.pose.y];
             let gap = (centres[axis].abs() - (pa.size[axis] + pb.size[axis]) / 2.0) * 1000.0;
@@ -67,18 +72,24 @@ pub fn joint_gaps(task: &TaskFile, cell: &Cell, gap_mm: f64, tolerance_mm: f64) 
             }
         }
     }
-    if problems.is_empty() {
-        ConditionOutcome::met(format!("{joints} joints, each {gap_mm} ± {tolerance_mm} mm"))
-    } else {
-        ConditionOutcome::violated(format!("joints should be {gap_mm} mm: {}", summarize(&problems)))
+    match (problems.is_empty(), unlaid) {
+        (true, 0) => ConditionOutcome::met(format!("{joints} joints, each {gap_mm} ± {tolerance_mm} mm")),
+        (true, _) => ConditionOutcome::not_reached(format!("{unlaid} joints were never laid")),
+        (false, _) => ConditionOutcome::violated(format!("joints should be {gap_mm} mm: {}", summarize(&problems))),
     }
 }
 
 /// Each piece's yaw against its target's, modulo half a turn (boxes are symmetric).
 pub fn target_yaw(task: &TaskFile, cell: &Cell, tolerance_deg: f64) -> ConditionOutcome {
+    let placed = placed_pieces(cell.trace());
     let mut problems = Vec::new();
+    let mut unplaced = 0;
     for target in &task.targets {
         let Some(piece) = cell.world.pieces.iter().find(|p| p.name == target.object) else { continue };
+        if !placed.contains(piece.name.as_str()) {
+            unplaced += 1;
+            continue;
+        }
         let difference = wrap_angle(piece.pose.yaw - target.pose[3]);
         let off = (difference - std::f64::consts::PI * (difference / std::f64::consts::PI).round()).abs().to_degrees();
         if off > tolerance_deg {
@@ -90,12 +101,28 @@ pub fn target_yaw(task: &TaskFile, cell: &Cell, tolerance_deg: f64) -> Condition
             ));
         }
     }
-    if problems.is_empty() {
-        ConditionOutcome::met(format!(
+    match (problems.is_empty(), unplaced) {
+        (true, 0) => ConditionOutcome::met(format!(
             "all {} pieces turned to their sides within {tolerance_deg}°",
             task.targets.len()
-        ))
-    } else {
-        ConditionOutcome::violated(summarize(&problems))
+        )),
+        (true, _) => ConditionOutcome::not_reached(format!("{unplaced} pieces were never placed")),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)),
     }
+}
+
+/// The pieces set down in the structure so far: released by the robot or placed by
+/// the person.
+fn placed_pieces(trace: &[crate::cell::trace::TraceEntry]) -> std::collections::HashSet<&str> {
+    let mut placed = std::collections::HashSet::new();
+    for entry in trace {
+        match &entry.effect {
+            Some(Effect::Released { object, .. }) => {
+                placed.insert(object.as_str());
+            }
+            Some(Effect::Signalled { placed: by_person, .. }) => placed.extend(by_person.iter().map(String::as_str)),
+            _ => {}
+        }
+    }
+    placed
 }
