@@ -179,7 +179,10 @@ fn load_with_robot(name: &str, edit_robot: impl Fn(String) -> String, edit_urdf:
 #[test]
 fn a_bad_robot_file_names_the_file_and_field() {
     let error = load_with_robot("scaling", |r| r.replace("speed_scaling = 0.5", "speed_scaling = 1.5"), |u| u);
-    assert!(error.contains("robot.toml: field `motion.speed_scaling` is a fraction and must be at most 1"), "{error}");
+    assert!(
+        error.contains("robot.toml: field `arm.motion.speed_scaling` is a fraction and must be at most 1"),
+        "{error}"
+    );
     let error = load_with_robot("typo", |r| r.replace("payload_kg", "payload"), |u| u);
     assert!(error.contains("robot.toml: TOML parse error at line") && error.contains("payload"), "{error}");
 }
@@ -205,7 +208,7 @@ fn a_bad_urdf_names_the_file_and_joint() {
 fn opw_parameters_that_disagree_with_the_urdf_are_refused() {
     let error = load_with_robot("mismatch", |r| r.replace("c2 = 1.135", "c2 = 1.2"), |u| u);
     assert!(
-        error.contains("robot.toml: field `kinematics` the OPW parameters do not describe the URDF's chain"),
+        error.contains("robot.toml: field `arm.opw` the OPW parameters do not describe the URDF's chain"),
         "{error}"
     );
     assert!(error.contains("65.0 mm"), "{error}");

@@ -47,7 +47,8 @@ fn ending_in_the_air_fails_the_landing_rule() {
 
 #[test]
 fn switching_the_pump_off_above_the_place_fails_the_release_rule() {
-    let report = report_of(&variant("    fly_to(above(place, 0))\n    turn_off_suction_pump()", "    turn_off_suction_pump()"));
+    let report =
+        report_of(&variant("    fly_to(above(place, 0))\n    turn_off_suction_pump()", "    turn_off_suction_pump()"));
     let failed = unmet(&report);
     assert!(failed.contains(&"released-at-targets".to_owned()), "{failed:?}");
     let detail = condition(&report, "released-at-targets")["detail"].as_str().unwrap();

@@ -39,7 +39,8 @@ fn carrying_bricks_too_low_over_the_tower_fails_the_carry_altitude() {
 
 #[test]
 fn opening_the_gripper_at_the_carrying_altitude_fails_the_hover_at_target_rule() {
-    let report = report_of(&variant("    fly_to(at_altitude(place, place[2]))\n    open_gripper()", "    open_gripper()"));
+    let report =
+        report_of(&variant("    fly_to(at_altitude(place, place[2]))\n    open_gripper()", "    open_gripper()"));
     let failed = unmet(&report);
     assert!(failed.contains(&"released-when-hovering-at-target".to_owned()), "{failed:?}");
     let detail = condition(&report, "released-when-hovering-at-target")["detail"].as_str().unwrap();
@@ -83,7 +84,10 @@ fn landing_with_a_brick_and_flying_below_the_minimum_altitude_are_refused() {
 fn arm_and_base_motions_on_the_uav_are_wrong_actions_naming_its_type() {
     for (call, needs) in [
         ("move_to(get_pick_position(\"brick_1\"))", "move_to() moves an arm; this task's robot quadrotor-1kg is a UAV"),
-        ("navigate_to([1.0, 0.0, 0.0])", "navigate_to() needs a mobile manipulator; this task's robot quadrotor-1kg is a UAV"),
+        (
+            "navigate_to([1.0, 0.0, 0.0])",
+            "navigate_to() needs a mobile manipulator; this task's robot quadrotor-1kg is a UAV",
+        ),
     ] {
         let report = report_of(&format!("take_off()\n{call}\n"));
         let found = errors(&report);

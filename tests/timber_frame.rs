@@ -157,17 +157,21 @@ fn every_material_from_one_station_leaves_the_short_beams_out_of_reach() {
 }
 
 #[test]
-fn driving_off_with_the_arm_still_over_the_storage_is_a_collision() {
+fn driving_with_the_arm_out_leaves_the_base_no_room_at_the_assembly_station() {
     let report = report_of(&variant(
         "        raise RuntimeError(f\"{name} slipped out of the gripper\")\n    go_home()\n",
         "        raise RuntimeError(f\"{name} slipped out of the gripper\")\n",
     ));
     assert_eq!(report["executable"], false);
-    assert_eq!(condition(&report, "no-collision")["met"], false);
     let errors = errors(&report);
-    // The held column hangs as low as the columns still standing beside it.
+    // The planner grows the scene by the arm reaching out with its load: with the arm
+    // out, the station is too close to the frame.
     assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(35)));
-    assert!(errors[0].2.contains("navigate_to: collision") && errors[0].2.contains("column_2"), "{}", errors[0].2);
+    assert!(
+        errors[0].2.starts_with("navigate_to: unreachable: the base cannot stand at [0.000, 0.000]"),
+        "{}",
+        errors[0].2
+    );
 }
 
 #[test]

@@ -52,7 +52,11 @@ fn pushing_the_slab_onto_the_wall_with_move_to_fails_the_motion_modes_as_a_wrong
     let errors = errors(&report);
     assert_eq!(errors.len(), 1, "{errors:?}");
     // The condition points at the motion made in the wrong mode: the move in place of the slide.
-    assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_action", Some(line_of("    slide_to(place)\n"))), "{errors:?}");
+    assert_eq!(
+        (errors[0].0.as_str(), errors[0].1),
+        ("wrong_action", Some(line_of("    slide_to(place)"))),
+        "{errors:?}"
+    );
 }
 
 #[test]

@@ -242,7 +242,8 @@ impl Cell {
             },
         )?;
         let loaded = self.world.held().is_some();
-        let plan = self.robot.plan_drive(&legs, loaded).ok_or_else(|| self.robot.not_a("wheeled base", "navigate_to"))?;
+        let plan =
+            self.robot.plan_drive(&legs, loaded).ok_or_else(|| self.robot.not_a("wheeled base", "navigate_to"))?;
         self.execute_plan(plan, &legs)
     }
 
@@ -296,10 +297,13 @@ impl Cell {
         if name != FLOOR {
             return Err(ActionError::new(
                 ActionErrorKind::Unreachable,
-                format!("land(): below the UAV is {name} (top at {surface:.3} m), not free floor; fly over free floor first"),
+                format!(
+                    "land(): below the UAV is {name} (top at {surface:.3} m), not free floor; fly over free floor first"
+                ),
             ));
         }
-        let plan = self.robot.plan_flight("land", Vec3::new(body.x, body.y, surface + flight.landed_centre_height_m()))?;
+        let plan =
+            self.robot.plan_flight("land", Vec3::new(body.x, body.y, surface + flight.landed_centre_height_m()))?;
         let done = self.execute_plan(plan, &[])?;
         self.robot.airborne = false;
         Ok(done)

@@ -10,13 +10,21 @@ use crate::geometry::Pose;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Effect {
-    Grasped { object: String },
+    Grasped {
+        object: String,
+    },
     /// The piece was let go; `settled_mm` is how far it moved while the world settled
     /// (it fell, slid or tipped if that is more than a fraction of a millimetre).
-    Released { object: String, settled_mm: f64 },
+    Released {
+        object: String,
+        settled_mm: f64,
+    },
     Opened,
     /// The person did their step `step` (1-based), placing these pieces.
-    Signalled { step: usize, placed: Vec<String> },
+    Signalled {
+        step: usize,
+        placed: Vec<String>,
+    },
 }
 
 /// One call in the trace.

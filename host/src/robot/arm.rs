@@ -135,7 +135,10 @@ impl Arm {
         for (i, joint) in self.joints.iter().enumerate() {
             positive(&format!("motion.joint_accel_deg_s2[{i}]"), joint.max_accel_deg_s2)?;
             if !(joint.min_deg..=joint.max_deg).contains(&home_deg[i]) {
-                return Err((format!("home_joints_deg[{i}]"), format!("{}° is outside the joint's limits", home_deg[i])));
+                return Err((
+                    format!("home_joints_deg[{i}]"),
+                    format!("{}° is outside the joint's limits", home_deg[i]),
+                ));
             }
         }
         let motion = &self.motion;

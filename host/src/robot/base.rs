@@ -227,11 +227,15 @@ fn a_star(start: [f64; 2], goal: [f64; 2], grid: f64, grown: &[Footprint]) -> Op
     }
     let margin = 2.0 * grid;
     let origin = [low[0] - margin, low[1] - margin];
-    let size = [((high[0] - low[0] + 2.0 * margin) / grid).ceil() as i64, ((high[1] - low[1] + 2.0 * margin) / grid).ceil() as i64];
+    let size = [
+        ((high[0] - low[0] + 2.0 * margin) / grid).ceil() as i64,
+        ((high[1] - low[1] + 2.0 * margin) / grid).ceil() as i64,
+    ];
     if size[0] * size[1] > 4_000_000 {
         return None;
     }
-    let cell_of = |p: [f64; 2]| [((p[0] - origin[0]) / grid).floor() as i64, ((p[1] - origin[1]) / grid).floor() as i64];
+    let cell_of =
+        |p: [f64; 2]| [((p[0] - origin[0]) / grid).floor() as i64, ((p[1] - origin[1]) / grid).floor() as i64];
     let centre = |c: [i64; 2]| [origin[0] + (c[0] as f64 + 0.5) * grid, origin[1] + (c[1] as f64 + 0.5) * grid];
     let (from, to) = (cell_of(start), cell_of(goal));
     let blocked = |c: [i64; 2]| {

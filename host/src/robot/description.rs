@@ -208,7 +208,10 @@ impl RobotDescription {
             if self.robot.payload_kg > lift + 1e-9 {
                 return Err((
                     "robot.payload_kg".into(),
-                    format!("{} kg is more than the thrust can lift with its control margin: {lift:.3} kg", self.robot.payload_kg),
+                    format!(
+                        "{} kg is more than the thrust can lift with its control margin: {lift:.3} kg",
+                        self.robot.payload_kg
+                    ),
                 ));
             }
         }

@@ -212,17 +212,29 @@ impl Robot {
         let mut waypoints = Vec::with_capacity(steps + 1);
         waypoints.push(self.joints);
         let mut previous = self.joints;
+        // A line that fails on the way may fail because its end is out of reach: say so.
+        let end_unreachable = || {
+            self.solve(arm, &end, &self.joints).err().map(|error| ActionError {
+                message: format!("the end of the straight line is out of reach: {}", error.message),
+                ..error
+            })
+        };
         for i in 1..=steps {
             let s = i as f64 / steps as f64;
             let point = Transform::from_parts(
                 start.translation.lerp(end.translation, s),
                 start.rotation.slerp(end.rotation, s),
             );
-            let q = self.solve(arm, &point, &previous).map_err(|error| ActionError {
-                message: format!("the straight line stops at {:.0}% of the way: {}", s * 100.0, error.message),
-                ..error
+            let q = self.solve(arm, &point, &previous).map_err(|error| {
+                end_unreachable().unwrap_or(ActionError {
+                    message: format!("the straight line stops at {:.0}% of the way: {}", s * 100.0, error.message),
+                    ..error
+                })
             })?;
             if let Some((joint, jump)) = largest_step(&previous, &q).filter(|(_, jump)| *jump > MAX_JOINT_STEP_RAD) {
+                if let Some(error) = end_unreachable() {
+                    return Err(error);
+                }
                 return Err(ActionError::new(
                     ActionErrorKind::Unreachable,
                     format!(
@@ -238,8 +250,11 @@ impl Robot {
         }
         let motion = &arm.motion;
         let speed = speed_m_s.unwrap_or(motion.linear_speed_m_s);
-        let cartesian = trapezoid_duration(length, speed, motion.linear_accel_m_s2)
-            .max(trapezoid_duration(angle, motion.angular_speed_rad_s, 2.0 * motion.angular_speed_rad_s));
+        let cartesian = trapezoid_duration(length, speed, motion.linear_accel_m_s2).max(trapezoid_duration(
+            angle,
+            motion.angular_speed_rad_s,
+            2.0 * motion.angular_speed_rad_s,
+        ));
         let duration_s = cartesian.max(arm.joint_path_duration(waypoints.iter()));
         Ok(self.arm_plan(waypoints, duration_s))
     }
@@ -317,7 +332,11 @@ impl Robot {
             let steps = ((base::distance(leg[0], leg[1]) / step).ceil() as usize).max(1);
             for i in 1..=steps {
                 let s = i as f64 / steps as f64;
-                let at = Vec3::new(leg[0][0] + (leg[1][0] - leg[0][0]) * s, leg[0][1] + (leg[1][1] - leg[0][1]) * s, self.base.z);
+                let at = Vec3::new(
+                    leg[0][0] + (leg[1][0] - leg[0][0]) * s,
+                    leg[0][1] + (leg[1][1] - leg[0][1]) * s,
+                    self.base.z,
+                );
                 waypoints.push(Configuration { base: at, joints: self.joints });
             }
         }
@@ -420,7 +439,7 @@ mod tests {
 
     fn load(file: &str) -> Robot {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots").join(file);
-        Robot::new(RobotDescription::load(&path).unwrap_or_else(|e| panic!("{file} loads: {e}")))
+        Robot::new(RobotDescription::load(&path).map_err(|e| e.to_string()).expect("the robot file loads"))
     }
 
     fn irb6700() -> Robot {
@@ -471,7 +490,7 @@ mod tests {
         assert_eq!(error.kind, ActionErrorKind::Unreachable);
         let error = robot.plan_linear("move_to", &far, None).expect_err("the line leaves the reach");
         assert_eq!(error.kind, ActionErrorKind::Unreachable);
-        assert!(error.message.starts_with("the straight line stops at"), "{}", error.message);
+        assert!(error.message.starts_with("the end of the straight line is out of reach"), "{}", error.message);
     }
 
     #[test]
@@ -503,7 +522,8 @@ mod tests {
             let solved = arm.solve(&flange, &robot.joints).expect("a pose the arm was at is reachable");
             let back = arm.chain.forward(&solved);
             assert!((back.translation - flange.translation).length() < 1e-9, "{q:?}");
-            let (a, b) = (crate::geometry::Mat3::from_quat(back.rotation), crate::geometry::Mat3::from_quat(flange.rotation));
+            let (a, b) =
+                (crate::geometry::Mat3::from_quat(back.rotation), crate::geometry::Mat3::from_quat(flange.rotation));
             assert!(a.abs_diff_eq(b, 1e-9), "{q:?}: {a:?} vs {b:?}");
             checked += 1;
         }

@@ -152,7 +152,11 @@ mod tests {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/abb-irb6700-235-265.toml");
         let robot = RobotDescription::load(&path).expect("the IRB6700 loads");
         let arm = robot.arm.expect("an arm");
-        let crate::robot::arm::Solver::ClosedForm(opw) = &arm.solver else { panic!("the IRB6700 has OPW parameters") };
+        let opw = match &arm.solver {
+            crate::robot::arm::Solver::ClosedForm(opw) => Some(opw),
+            crate::robot::arm::Solver::Numeric { .. } => None,
+        }
+        .expect("the IRB6700 has OPW parameters");
         for i in 0..500 {
             let q: [f64; 6] = std::array::from_fn(|j| ((i * 7 + j * 13) % 97) as f64 / 97.0 * 6.0 - 3.0);
             let (opw, urdf) = (opw.forward(&q), arm.chain.forward(&q));

@@ -368,4 +368,3 @@ held_by = "gripper"
         assert!(world.pieces[0].pose.z < 0.3, "{:?}", world.pieces[0].pose);
     }
 }
-

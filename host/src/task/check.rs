@@ -3,7 +3,6 @@
 //! material, pieces that rest on a table inside their area, and no two pieces in the
 //! same place.
 
-
 use crate::geometry::{Pose, Vec3};
 use crate::task::ConditionCheck;
 use std::collections::HashSet;

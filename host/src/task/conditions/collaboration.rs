@@ -17,7 +17,8 @@ pub fn signal_before_placements(trace: &[TraceEntry]) -> ConditionOutcome {
                 placements += 1;
                 if !signalled {
                     first_line = first_line.or(entry.line);
-                    problems.push(format!("{object} was placed (action {index}) without waiting for the person's signal"));
+                    problems
+                        .push(format!("{object} was placed (action {index}) without waiting for the person's signal"));
                 }
                 signalled = false;
             }
@@ -34,7 +35,8 @@ pub fn signal_before_placements(trace: &[TraceEntry]) -> ConditionOutcome {
 /// No hand-over to the person was refused because the robot was in their zone.
 pub fn clear_of_person_zone(trace: &[TraceEntry]) -> ConditionOutcome {
     let refused = trace.iter().enumerate().find(|(_, e)| {
-        e.action == Action::WaitForSignal && e.outcome.as_ref().is_err_and(|error| error.kind == ActionErrorKind::Collision)
+        e.action == Action::WaitForSignal
+            && e.outcome.as_ref().is_err_and(|error| error.kind == ActionErrorKind::Collision)
     });
     match refused {
         Some((index, entry)) => ConditionOutcome::violated(format!(
@@ -63,7 +65,9 @@ pub fn supported_on_release(trace: &[TraceEntry], max_settle_mm: f64) -> Conditi
     }
     match (problems.is_empty(), releases) {
         (true, 0) => ConditionOutcome::not_reached("the robot let go of nothing"),
-        (true, _) => ConditionOutcome::met(format!("{releases} pieces let go, none moved more than {max_settle_mm} mm")),
+        (true, _) => {
+            ConditionOutcome::met(format!("{releases} pieces let go, none moved more than {max_settle_mm} mm"))
+        }
         (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first_line),
     }
 }

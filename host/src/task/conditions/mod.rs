@@ -250,8 +250,7 @@ fn pieces_at_targets(
         }
     }
     if misses.is_empty() {
-        let within =
-            if tolerance_mm.is_finite() { format!("{tolerance_mm} mm and ") } else { String::new() };
+        let within = if tolerance_mm.is_finite() { format!("{tolerance_mm} mm and ") } else { String::new() };
         ConditionOutcome::met(format!("all {} pieces within {within}{angle_tolerance_deg}°", task.targets.len()))
     } else if misplaced {
         ConditionOutcome::violated(summarize(&misses))
@@ -354,9 +353,7 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
         let approach = trace[..index].iter().rev().find(|e| e.is_motion());
         let retreat = trace[index + 1..].iter().find(|e| e.is_motion());
         match approach {
-            Some(m)
-                if m.is_straight()
-                    && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
+            Some(m) if m.is_straight() && m.tool_before.position().distance(&above.position()) <= tolerance_m => {}
             Some(m) => {
                 // The motion at fault is the one that ended where the approach began.
                 let before = trace[..index].iter().rev().filter(|e| e.is_motion()).nth(1);
@@ -369,9 +366,7 @@ fn safe_approach_retreat(trace: &[TraceEntry], distance_m: f64, tolerance_m: f64
             None => problems.push(format!("the {what} of {object} (action {index}) had no approach motion")),
         }
         match retreat {
-            Some(m)
-                if m.is_straight()
-                    && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
+            Some(m) if m.is_straight() && m.tool_after.position().distance(&above.position()) <= tolerance_m => {}
             Some(m) => {
                 first_line = first_line.or(m.line);
                 problems.push(format!(
@@ -414,8 +409,7 @@ fn describe_end(motion: &TraceEntry, at: &Pose) -> String {
 
 fn relative(motion: &TraceEntry, point: &Pose, at: &Pose) -> String {
     let (dx, dy, dz) = (point.x - at.x, point.y - at.y, point.z - at.z);
-    let how =
-        if motion.is_straight() { "a straight move" } else { "a joint move" };
+    let how = if motion.is_straight() { "a straight move" } else { "a joint move" };
     format!("{dz:+.3} m vertically and {:.3} m sideways ({how})", (dx * dx + dy * dy).sqrt())
 }
 

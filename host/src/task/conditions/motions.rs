@@ -26,7 +26,8 @@ pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOut
             continue;
         }
         placements += 1;
-        let mut before: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).take(modes.len()).collect();
+        let mut before: Vec<&TraceEntry> =
+            trace[..index].iter().rev().filter(|e| e.is_motion()).take(modes.len()).collect();
         before.reverse();
         let used: Vec<&str> = before.iter().filter_map(|e| mode_of(&e.action)).collect();
         if used != modes.iter().map(String::as_str).collect::<Vec<_>>() {
