@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{condition, errors, unmet};
+use common::{detail, errors, unmet};
 use serde_json::Value;
 
 const TASK: &str = "tasks/05-shared-struts.toml";
@@ -20,10 +20,6 @@ fn report_of(source: &str) -> Value {
 
 fn variant(from: &str, to: &str) -> String {
     common::variant_of(TASK, from, to)
-}
-
-fn detail<'a>(report: &'a Value, id: &str) -> &'a str {
-    condition(report, id)["detail"].as_str().unwrap()
 }
 
 #[test]

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{condition, errors, unmet};
+use common::{condition, detail, errors, unmet};
 use serde_json::Value;
 
 const TASK: &str = "tasks/02-timber-frame.toml";
@@ -18,10 +18,6 @@ fn report_of(source: &str) -> Value {
 
 fn variant(from: &str, to: &str) -> String {
     common::variant_of(TASK, from, to)
-}
-
-fn detail<'a>(report: &'a Value, id: &str) -> &'a str {
-    condition(report, id)["detail"].as_str().unwrap()
 }
 
 /// The reference program's grasp check, right after the grasp and the retreat.

@@ -103,6 +103,11 @@ pub fn condition<'a>(report: &'a Value, id: &str) -> &'a Value {
     report["conditions"].as_array().and_then(|c| c.iter().find(|c| c["id"] == id)).expect("the condition exists")
 }
 
+/// The detail sentence of the report's condition `id`.
+pub fn detail<'a>(report: &'a Value, id: &str) -> &'a str {
+    condition(report, id)["detail"].as_str().unwrap_or_default()
+}
+
 /// The ids of the unmet conditions.
 pub fn unmet(report: &Value) -> Vec<String> {
     report["conditions"]
