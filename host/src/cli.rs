@@ -1,7 +1,8 @@
-//! Command-line interface: `mortar run`, `mortar bench`. Exit codes: 0 success, 1 the
-//! program or the task failed, 2 bad input or usage.
+//! Command-line interface: `mortar run`, `tasks`, `check`, `suite`, `bench`, `generate`.
+//! Exit codes: 0 success, 1 the program or the task failed, 2 bad input or usage.
 
 mod bench;
+mod generate;
 mod summary;
 mod tasks;
 
@@ -38,6 +39,8 @@ enum Command {
     Suite(tasks::SuiteArgs),
     /// Measure cold start, warm instantiation, a host call and a 100-action program.
     Bench(bench::BenchArgs),
+    /// Let an LLM write the task's program, round by round, with the sandbox's findings as feedback.
+    Generate(generate::GenerateArgs),
 }
 
 #[derive(Args)]
@@ -93,6 +96,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => tasks::check(&args),
         Command::Suite(args) => tasks::suite(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Generate(args) => generate::run(&args),
     }
 }
 

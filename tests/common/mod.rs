@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod scripted_server;
+
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 

@@ -1,0 +1,366 @@
+//! The closed loop of the method: round 0 prompts the LLM for a program, every round runs
+//! the program in the sandbox and sends the findings (errors with their lines and
+//! categories, unmet conditions) back, until every condition is met or the rounds run
+//! out; an optional performance round asks for a shorter working time. Each round leaves
+//! its prompt, reply, program and report in the output folder, and the transcript lets an
+//! interrupted run resume where it stopped.
+
+pub mod transcript;
+
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value, json};
+
+use crate::llm::{Client, Conversation, LlmError, Message, Role, code};
+use crate::prompt::{self, Findings, Prompt, PromptError, PromptOptions};
+use crate::run::{self, Program};
+use crate::sandbox::{Limits, Sandbox, SandboxError};
+use crate::task::Task;
+use transcript::{Event, PromptKind, Transcript, TranscriptError};
+
+/// How the loop runs.
+#[derive(Clone, Debug)]
+pub struct LoopSettings {
+    pub options: PromptOptions,
+    /// Feedback rounds after round 0, at most.
+    pub rounds: u32,
+    /// Add a performance round once every condition is met.
+    pub optimize: bool,
+    /// Show each round and let the user accept, stop or add guidance.
+    pub interactive: bool,
+    pub out_dir: PathBuf,
+    pub resume: bool,
+    pub limits: Limits,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum LoopError {
+    #[error("the LLM request of round {round} failed ({}): {source}", source.category())]
+    Llm { round: u32, source: LlmError },
+    #[error(transparent)]
+    Prompt(#[from] PromptError),
+    #[error(transparent)]
+    Transcript(#[from] TranscriptError),
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("internal: the sandbox failed: {0}")]
+    Sandbox(#[from] SandboxError),
+    #[error("{0}")]
+    Resume(String),
+}
+
+/// How a generation ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoopOutcome {
+    pub met: bool,
+    /// The last round that ran.
+    pub rounds: u32,
+    /// The round whose program is the result (`final.py`), if any produced one.
+    pub final_round: Option<u32>,
+    /// Working time of the first program that met the task, and of the final one.
+    pub working_time_before_s: Option<f64>,
+    pub working_time_after_s: Option<f64>,
+}
+
+/// What one round produced.
+struct RoundResult {
+    code: Option<String>,
+    findings: Findings,
+    met: bool,
+}
+
+/// The closed loop for one task.
+pub struct FeedbackLoop<'a> {
+    task: &'a Task,
+    client: &'a Client,
+    sandbox: &'a Sandbox,
+    settings: LoopSettings,
+    transcript: Transcript,
+    conversation: Conversation,
+}
+
+impl<'a> FeedbackLoop<'a> {
+    pub fn new(task: &'a Task, client: &'a Client, sandbox: &'a Sandbox, settings: LoopSettings) -> Self {
+        let transcript = Transcript::at(&settings.out_dir);
+        Self {
+            task,
+            client,
+            sandbox,
+            settings,
+            transcript,
+            conversation: Conversation { system: String::new(), messages: Vec::new() },
+        }
+    }
+
+    /// Runs the loop (or resumes it) to its end.
+    pub fn run(&mut self) -> Result<LoopOutcome, LoopError> {
+        std::fs::create_dir_all(&self.settings.out_dir).map_err(|source| self.io(&self.settings.out_dir, source))?;
+        let mut state =
+            if self.settings.resume && self.transcript.path().exists() { self.resume()? } else { self.start()? };
+        if let Some(done) = state.finished.take() {
+            return Ok(done);
+        }
+        let mut guidance: Option<String> = None;
+        let (mut best, mut first_met_time) = (None::<(u32, f64)>, None::<f64>);
+        loop {
+            let round = state.next_round;
+            let (kind, prompt) = match &state.last {
+                None => (PromptKind::Initial, prompt::initial(self.task, &self.settings.options)?),
+                Some((code, findings)) => (
+                    PromptKind::Feedback,
+                    prompt::feedback(self.task, &self.settings.options, round, code, findings, guidance.as_deref())?,
+                ),
+            };
+            guidance = None;
+            let result = self.round(round, kind, &prompt)?;
+            if result.met {
+                first_met_time = Some(result.findings.working_time_s);
+                best = Some((round, result.findings.working_time_s));
+            }
+            let met = result.met;
+            state.last = Some((result.code.unwrap_or_default(), result.findings));
+            if met || round >= self.settings.rounds {
+                break;
+            }
+            if self.settings.interactive {
+                match ask_user(round, met)? {
+                    UserChoice::Stop => break,
+                    UserChoice::Continue(text) => {
+                        if let Some(text) = &text {
+                            self.transcript.append(&Event::Guidance { round: round + 1, text: text.clone() })?;
+                        }
+                        guidance = text;
+                    }
+                }
+            }
+            state.next_round = round + 1;
+        }
+        let last_round = state.next_round;
+        let mut rounds = last_round;
+        if let (true, Some((_, time)), Some((code, findings))) = (self.settings.optimize, best, &state.last) {
+            let round = last_round + 1;
+            let prompt = prompt::performance(self.task, &self.settings.options, code, findings)?;
+            let result = self.round(round, PromptKind::Performance, &prompt)?;
+            rounds = round;
+            if result.met && result.findings.working_time_s < time {
+                best = Some((round, result.findings.working_time_s));
+            }
+        }
+        let met = best.is_some();
+        let final_round = best.map(|(round, _)| round);
+        if let Some(round) = final_round {
+            let from = self.round_dir(round).join("program.py");
+            let to = self.settings.out_dir.join("final.py");
+            std::fs::copy(&from, &to).map_err(|source| self.io(&to, source))?;
+        }
+        self.transcript.append(&Event::End { met, rounds, final_round })?;
+        Ok(LoopOutcome {
+            met,
+            rounds,
+            final_round,
+            working_time_before_s: first_met_time,
+            working_time_after_s: best.map(|(_, time)| time),
+        })
+    }
+
+    fn io(&self, path: &Path, source: std::io::Error) -> LoopError {
+        LoopError::Io { path: path.to_path_buf(), source }
+    }
+
+    fn round_dir(&self, round: u32) -> PathBuf {
+        self.settings.out_dir.join(format!("round-{round}"))
+    }
+
+    /// A fresh start: an empty transcript with its start event.
+    fn start(&mut self) -> Result<LoopState, LoopError> {
+        self.transcript.rewrite(&[])?;
+        let config = self.client.config();
+        self.transcript.append(&Event::Start {
+            task: self.task.file.id.clone(),
+            options: self.settings.options,
+            provider: config.kind.name().to_owned(),
+            model: config.model.clone(),
+        })?;
+        Ok(LoopState { next_round: 0, last: None, finished: None })
+    }
+
+    /// Goes on from the transcript: the conversation so far is rebuilt, a round that was
+    /// cut short is dropped and done again.
+    fn resume(&mut self) -> Result<LoopState, LoopError> {
+        let events = self.transcript.read()?;
+        if let Some(Event::End { met, rounds, final_round }) = events.last() {
+            return Ok(LoopState {
+                next_round: rounds + 1,
+                last: None,
+                finished: Some(LoopOutcome {
+                    met: *met,
+                    rounds: *rounds,
+                    final_round: *final_round,
+                    working_time_before_s: None,
+                    working_time_after_s: None,
+                }),
+            });
+        }
+        let Some(Event::Start { task, .. }) = events.first() else {
+            return Err(LoopError::Resume(format!("{}: no start event", self.transcript.path().display())));
+        };
+        if *task != self.task.file.id {
+            return Err(LoopError::Resume(format!(
+                "{}: the transcript is of task {task}, not {}",
+                self.transcript.path().display(),
+                self.task.file.id
+            )));
+        }
+        let complete = events.iter().rposition(|e| matches!(e, Event::Outcome { .. })).map_or(1, |i| i + 1);
+        let kept = &events[..complete];
+        self.transcript.rewrite(kept)?;
+        let mut last_round = None;
+        for event in kept {
+            match event {
+                Event::Prompt { system, user, .. } => {
+                    self.conversation.system = system.clone();
+                    self.conversation.messages.push(Message { role: Role::User, content: user.clone() });
+                }
+                Event::Reply { text, .. } => {
+                    self.conversation.messages.push(Message { role: Role::Assistant, content: text.clone() })
+                }
+                Event::Outcome { round, .. } => last_round = Some(*round),
+                _ => {}
+            }
+        }
+        let Some(round) = last_round else {
+            return Ok(LoopState { next_round: 0, last: None, finished: None });
+        };
+        let dir = self.round_dir(round);
+        let code = std::fs::read_to_string(dir.join("program.py")).unwrap_or_default();
+        let report_path = dir.join("report.json");
+        let text = std::fs::read_to_string(&report_path).map_err(|source| self.io(&report_path, source))?;
+        let findings: Findings =
+            serde_json::from_str(&text).map_err(|e| LoopError::Resume(format!("{}: {e}", report_path.display())))?;
+        Ok(LoopState { next_round: round + 1, last: Some((code, findings)), finished: None })
+    }
+
+    /// One round: prompt, reply, program, sandbox run, files and transcript.
+    fn round(&mut self, round: u32, kind: PromptKind, prompt: &Prompt) -> Result<RoundResult, LoopError> {
+        let dir = self.round_dir(round);
+        std::fs::create_dir_all(&dir).map_err(|source| self.io(&dir, source))?;
+        self.write(&dir.join("prompt.md"), &format!("# System\n\n{}\n# User\n\n{}", prompt.system, prompt.user))?;
+        self.transcript.append(&Event::Prompt {
+            round,
+            kind,
+            system: prompt.system.clone(),
+            user: prompt.user.clone(),
+        })?;
+        self.conversation.system = prompt.system.clone();
+        self.conversation.messages.push(Message { role: Role::User, content: prompt.user.clone() });
+        let reply = match self.client.complete(&self.conversation) {
+            Ok(reply) => reply,
+            Err(source) => {
+                self.transcript.append(&Event::LlmError {
+                    round,
+                    category: source.category().to_owned(),
+                    message: source.to_string(),
+                })?;
+                return Err(LoopError::Llm { round, source });
+            }
+        };
+        self.write(&dir.join("reply.md"), &reply.text)?;
+        self.transcript.append(&Event::Reply { round, text: reply.text.clone(), cached: reply.cached })?;
+        self.conversation.messages.push(Message { role: Role::Assistant, content: reply.text.clone() });
+        let code = code::extract(&reply.text);
+        let report = match &code {
+            Some(code) => {
+                self.write(&dir.join("program.py"), code)?;
+                let program = Program { path: PathBuf::from(format!("round-{round}.py")), source: code.clone() };
+                let run = run::run(self.sandbox, self.task.clone(), program, self.settings.limits.clone())?;
+                serde_json::to_value(run.report()).unwrap_or(Value::Null)
+            }
+            None => no_code_report(self.task),
+        };
+        let report_path = dir.join("report.json");
+        self.write(&report_path, &format!("{report:#}\n"))?;
+        let findings: Findings = serde_json::from_value(report.clone())
+            .map_err(|e| LoopError::Resume(format!("{}: {e}", report_path.display())))?;
+        let met = code.is_some()
+            && report["executable"] == true
+            && findings.conditions.iter().all(|c| c.met)
+            && findings.errors.is_empty();
+        self.transcript.append(&Event::Outcome {
+            round,
+            has_code: code.is_some(),
+            met,
+            condition_recall: report["condition_recall"].as_f64().unwrap_or(0.0),
+            working_time_s: findings.working_time_s,
+        })?;
+        Ok(RoundResult { code, findings, met })
+    }
+
+    fn write(&self, path: &Path, text: &str) -> Result<(), LoopError> {
+        crate::atomic_write::write(path, text.as_bytes()).map_err(|source| self.io(path, source))
+    }
+}
+
+/// Where a (resumed) loop stands.
+struct LoopState {
+    next_round: u32,
+    last: Option<(String, Findings)>,
+    finished: Option<LoopOutcome>,
+}
+
+/// The report of a round whose reply held no program: a syntax error that says so, and
+/// every condition unmet.
+fn no_code_report(task: &Task) -> Value {
+    let conditions: Vec<Value> = task
+        .file
+        .conditions
+        .iter()
+        .map(|c| {
+            json!({
+                "id": c.id,
+                "description": c.description,
+                "category": c.category,
+                "met": false,
+                "detail": "no program ran",
+            })
+        })
+        .collect();
+    json!({
+        "task": task.file.id,
+        "program": null,
+        "executable": false,
+        "condition_recall": 0.0,
+        "conditions": conditions,
+        "errors": [{
+            "category": "syntax",
+            "message": "the reply holds no program: reply with the whole program in one fenced ```python block",
+            "line": null,
+        }],
+        "working_time_s": 0.0,
+        "energy_j": 0.0,
+    })
+}
+
+enum UserChoice {
+    Stop,
+    Continue(Option<String>),
+}
+
+/// Asks the person on the loop what to do after a round: Enter goes on, `s` (or `a` to
+/// accept the program as it is) stops, any other text is guidance for the next prompt.
+fn ask_user(round: u32, met: bool) -> Result<UserChoice, LoopError> {
+    eprintln!(
+        "round {round}: {}. Enter: next round; a: accept; s: stop; or type guidance for the LLM:",
+        if met { "every condition met" } else { "not met yet" }
+    );
+    let mut line = String::new();
+    std::io::stdin()
+        .lock()
+        .read_line(&mut line)
+        .map_err(|source| LoopError::Io { path: PathBuf::from("<stdin>"), source })?;
+    Ok(match line.trim() {
+        "" => UserChoice::Continue(None),
+        "a" | "s" | "accept" | "stop" => UserChoice::Stop,
+        text => UserChoice::Continue(Some(text.to_owned())),
+    })
+}

@@ -1,0 +1,193 @@
+//! Prompts for the LLM, rendered from the templates in prompts/ (minijinja) with the
+//! task's data and the API library generated from the WIT: one initial prompt per method
+//! (HRCPG's high-level module, the flat single prompt, Code-as-Policies few-shot), the
+//! feedback prompt of a round and the performance round.
+
+pub mod api_library;
+
+use minijinja::Environment;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use crate::task::Task;
+
+/// How the first prompt is built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The paper's hierarchical method: environment, robot, task, Chain of Action and API
+    /// library in sections, the LLM writes the high-level module.
+    Hrcpg,
+    /// Everything in one short paragraph.
+    Flat,
+    /// Code-as-Policies: the API as comments, few-shot examples, helpers defined recursively.
+    Cap,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Hrcpg => "hrcpg",
+            Method::Flat => "flat",
+            Method::Cap => "cap",
+        }
+    }
+
+    fn template(self) -> &'static str {
+        match self {
+            Method::Hrcpg => "high_level",
+            Method::Flat => "flat",
+            Method::Cap => "cap",
+        }
+    }
+}
+
+/// The method and its ablations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PromptOptions {
+    pub method: Method,
+    /// Whether the API library is in the prompt (`--no-api` drops it).
+    pub api: bool,
+    /// Whether the Chain of Action is (`--no-coa`, "vanilla", drops it).
+    pub coa: bool,
+}
+
+/// One prompt: the system message (role and output format) and the user message.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Prompt {
+    pub system: String,
+    pub user: String,
+}
+
+/// What a round's report says, as far as the feedback needs it (a view of the report's JSON).
+#[derive(Clone, Debug, Deserialize)]
+pub struct Findings {
+    pub errors: Vec<FindingError>,
+    pub conditions: Vec<FindingCondition>,
+    pub working_time_s: f64,
+    pub energy_j: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+pub struct FindingError {
+    pub category: String,
+    pub message: String,
+    pub line: Option<u32>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+pub struct FindingCondition {
+    pub id: String,
+    pub description: String,
+    pub category: String,
+    pub met: bool,
+    pub detail: String,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("prompt template `{template}`: {source}")]
+pub struct PromptError {
+    template: &'static str,
+    source: minijinja::Error,
+}
+
+const TEMPLATES: &[(&str, &str)] = &[
+    ("system", include_str!("../../../prompts/system.j2")),
+    ("high_level", include_str!("../../../prompts/high_level.j2")),
+    ("flat", include_str!("../../../prompts/flat.j2")),
+    ("cap", include_str!("../../../prompts/cap.j2")),
+    ("feedback", include_str!("../../../prompts/feedback.j2")),
+    ("performance", include_str!("../../../prompts/performance.j2")),
+];
+
+/// Renders template `name` with `context`.
+fn render(name: &'static str, context: &serde_json::Value) -> Result<String, PromptError> {
+    let mut environment = Environment::new();
+    environment.set_trim_blocks(true);
+    environment.set_lstrip_blocks(true);
+    for (template, source) in TEMPLATES {
+        environment.add_template(template, source).map_err(|source| PromptError { template, source })?;
+    }
+    let template = environment.get_template(name).map_err(|source| PromptError { template: name, source })?;
+    template.render(context).map_err(|source| PromptError { template: name, source })
+}
+
+/// The task, robot and scene as the templates see them.
+fn task_context(task: &Task, options: &PromptOptions) -> serde_json::Value {
+    let file = &task.file;
+    let robot = &task.robot;
+    let tool = match robot.tool.kind {
+        crate::robot::EffectorKind::Gripper => "parallel gripper",
+        crate::robot::EffectorKind::Suction => "suction cup",
+    };
+    json!({
+        "task": {
+            "id": file.id,
+            "title": file.title,
+            "description": file.description,
+            "chain_of_action": file.chain_of_action,
+        },
+        "robot": {
+            "name": robot.robot.name,
+            "type": robot.robot.robot_type.label(),
+            "tool": tool,
+            "payload_kg": robot.robot.payload_kg,
+        },
+        "scene": {
+            "areas": file.areas.iter().map(|a| json!({"name": a.name, "center": a.center, "size": a.size, "table": a.table})).collect::<Vec<_>>(),
+            "obstacles": file.obstacles.iter().map(|o| json!({"name": o.name, "center": o.center, "size": o.size})).collect::<Vec<_>>(),
+            "materials": file.materials.iter().map(|m| json!({"kind": m.kind, "size": m.size, "mass_kg": m.mass_kg, "held_by": m.held_by})).collect::<Vec<_>>(),
+            "objects": file.objects.iter().map(|o| o.name.as_str()).collect::<Vec<_>>(),
+        },
+        "api": if options.api { json!(api_library::functions()) } else { json!(null) },
+        "coa": options.coa,
+    })
+}
+
+fn system(context: &serde_json::Value) -> Result<String, PromptError> {
+    render("system", context)
+}
+
+/// The first prompt of a task for the chosen method.
+pub fn initial(task: &Task, options: &PromptOptions) -> Result<Prompt, PromptError> {
+    let context = task_context(task, options);
+    Ok(Prompt { system: system(&context)?, user: render(options.method.template(), &context)? })
+}
+
+/// The feedback prompt after round `round`: the code, each error with its line and
+/// category, each unmet condition, and the round's goal; `guidance` is what a person on
+/// the loop adds.
+pub fn feedback(
+    task: &Task,
+    options: &PromptOptions,
+    round: u32,
+    code: &str,
+    findings: &Findings,
+    guidance: Option<&str>,
+) -> Result<Prompt, PromptError> {
+    let mut context = task_context(task, options);
+    let unmet: Vec<&FindingCondition> = findings.conditions.iter().filter(|c| !c.met).collect();
+    context["round"] = json!(round);
+    context["code"] = json!(code);
+    context["errors"] = json!(findings.errors);
+    context["unmet"] = json!(unmet);
+    let mut user = render("feedback", &context)?;
+    if let Some(guidance) = guidance.filter(|g| !g.trim().is_empty()) {
+        user.push_str(&format!("\n\n## Guidance from the user\n{}\n", guidance.trim()));
+    }
+    Ok(Prompt { system: system(&context)?, user })
+}
+
+/// The performance round: keep every condition, shorten the working time.
+pub fn performance(
+    task: &Task,
+    options: &PromptOptions,
+    code: &str,
+    findings: &Findings,
+) -> Result<Prompt, PromptError> {
+    let mut context = task_context(task, options);
+    context["code"] = json!(code);
+    context["working_time_s"] = json!(findings.working_time_s);
+    context["energy_kj"] = json!(findings.energy_j / 1000.0);
+    Ok(Prompt { system: system(&context)?, user: render("performance", &context)? })
+}

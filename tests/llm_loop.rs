@@ -1,0 +1,241 @@
+//! The closed loop against real HTTP servers on 127.0.0.1 that answer from a script:
+//! feedback with the error's line and the unmet condition, both provider protocols,
+//! retries, every failure categorised, a missing key, resuming, and the reply cache.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use common::scripted_server::{Answer, ScriptedServer, anthropic_reply, openai_reply, with_program};
+use serde_json::Value;
+
+const TASK: &str = "tasks/01-brick-wall.toml";
+
+/// A fresh folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("llm-loop").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `mortar generate` on task 1 against `server`, with its output and LLM cache in `dir`.
+fn generate(dir: &Path, provider: &str, server: &ScriptedServer, extra: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_mortar"));
+    command
+        .current_dir(common::root())
+        .args(["generate", TASK, "--provider", provider, "--model", "test-model", "--base-url", &server.url])
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg("--llm-cache")
+        .arg(dir.join("llm-cache"))
+        .arg("--cache-dir")
+        .arg(common::cache_dir())
+        .args(["--backoff-s", "0"])
+        .args(extra)
+        .env("OPENAI_API_KEY", "test-key")
+        .env("ANTHROPIC_API_KEY", "test-key");
+    command
+}
+
+fn output(mut command: Command) -> Output {
+    command.output().unwrap()
+}
+
+fn text(output: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&output.stdout), String::from_utf8_lossy(&output.stderr))
+}
+
+fn reference() -> String {
+    common::reference_of(TASK)
+}
+
+/// Task 1's reference with a wrong safe distance: it runs, but the safe-distance
+/// condition (a parameter) is not met, at line 16.
+fn wrong_parameter() -> String {
+    common::variant_of(TASK, "SAFE_DISTANCE = 0.3", "SAFE_DISTANCE = 0.25")
+}
+
+/// The last user message of a recorded OpenAI request.
+fn last_user_message(request: &Value) -> String {
+    let messages = request["messages"].as_array().unwrap();
+    messages.iter().rev().find(|m| m["role"] == "user").unwrap()["content"].as_str().unwrap().to_owned()
+}
+
+#[test]
+fn a_wrong_parameter_in_round_0_is_fed_back_and_fixed_in_round_1() {
+    let dir = scratch("fixed-in-round-1");
+    let server = ScriptedServer::start(vec![
+        Answer::ok(openai_reply(&with_program(&wrong_parameter()))),
+        Answer::ok(openai_reply(&with_program(&reference()))),
+    ]);
+    let result = output(generate(&dir, "openai", &server, &[]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    assert!(text(&result).contains("every condition met after round 1"), "{}", text(&result));
+
+    let requests = server.requests();
+    assert_eq!(requests.len(), 2);
+    assert_eq!(requests[0].path, "/chat/completions");
+    assert_eq!(requests[0].header("authorization"), Some("Bearer test-key"));
+    let feedback = last_user_message(&requests[1].body);
+    assert!(feedback.contains("wrong_parameter at line 16"), "{feedback}");
+    assert!(feedback.contains("`safe-distance` (parameter)"), "{feedback}");
+    assert!(feedback.contains("SAFE_DISTANCE = 0.25"), "the feedback shows the program: {feedback}");
+    // The conversation goes on: round 0's prompt and reply come before the feedback.
+    assert_eq!(requests[1].body["messages"].as_array().unwrap().len(), 4);
+
+    let out = dir.join("out");
+    for round in ["round-0", "round-1"] {
+        for file in ["prompt.md", "reply.md", "program.py", "report.json"] {
+            assert!(out.join(round).join(file).is_file(), "{round}/{file} is missing");
+        }
+    }
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("round-1/report.json")).unwrap()).unwrap();
+    assert_eq!(report["condition_recall"], 1.0);
+    assert_eq!(std::fs::read_to_string(out.join("final.py")).unwrap(), reference());
+    let transcript = std::fs::read_to_string(out.join("transcript.jsonl")).unwrap();
+    assert_eq!(transcript.lines().filter(|l| l.contains("\"event\":\"outcome\"")).count(), 2);
+}
+
+#[test]
+fn the_anthropic_protocol_sends_its_headers_and_reads_its_content_blocks() {
+    let dir = scratch("anthropic");
+    let server = ScriptedServer::start(vec![Answer::ok(anthropic_reply(&with_program(&reference())))]);
+    let result = output(generate(&dir, "anthropic", &server, &[]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    let requests = server.requests();
+    assert_eq!(requests.len(), 1);
+    assert_eq!(requests[0].path, "/v1/messages");
+    assert_eq!(requests[0].header("x-api-key"), Some("test-key"));
+    assert_eq!(requests[0].header("anthropic-version"), Some("2023-06-01"));
+    assert!(requests[0].body["system"].as_str().unwrap().contains("Output format"));
+    assert_eq!(requests[0].body["messages"][0]["role"], "user");
+}
+
+#[test]
+fn a_429_is_retried_and_the_next_answer_used() {
+    let dir = scratch("retry-429");
+    let server = ScriptedServer::start(vec![
+        Answer::status(429, "{\"error\": \"slow down\"}"),
+        Answer::ok(openai_reply(&with_program(&reference()))),
+    ]);
+    let result = output(generate(&dir, "openai", &server, &[]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    assert_eq!(server.requests().len(), 2);
+}
+
+#[test]
+fn a_server_error_every_time_ends_with_the_status_after_the_retries() {
+    let dir = scratch("500");
+    let server = ScriptedServer::start(vec![Answer::status(500, "{\"error\": \"broken\"}")]);
+    let result = output(generate(&dir, "openai", &server, &["--retries", "2"]));
+    assert_eq!(result.status.code(), Some(1), "{}", text(&result));
+    let message = text(&result);
+    assert!(message.contains("(http_status)") && message.contains("HTTP 500 (3 attempts)"), "{message}");
+    assert_eq!(server.requests().len(), 3);
+    let transcript = std::fs::read_to_string(dir.join("out/transcript.jsonl")).unwrap();
+    assert!(transcript.contains("\"category\":\"http_status\""), "{transcript}");
+}
+
+#[test]
+fn a_server_that_does_not_answer_in_time_is_a_timeout() {
+    let dir = scratch("timeout");
+    let server = ScriptedServer::start(vec![Answer::Hang(Duration::from_secs(4))]);
+    let result = output(generate(&dir, "openai", &server, &["--timeout-s", "1", "--retries", "0"]));
+    assert_eq!(result.status.code(), Some(1), "{}", text(&result));
+    assert!(
+        text(&result).contains("(timeout)") && text(&result).contains("did not answer within 1 s"),
+        "{}",
+        text(&result)
+    );
+}
+
+#[test]
+fn malformed_json_is_a_malformed_reply() {
+    let dir = scratch("malformed");
+    let server = ScriptedServer::start(vec![Answer::raw(200, "{\"choices\": [")]);
+    let result = output(generate(&dir, "openai", &server, &[]));
+    assert_eq!(result.status.code(), Some(1), "{}", text(&result));
+    assert!(text(&result).contains("(malformed_reply)") && text(&result).contains("not JSON"), "{}", text(&result));
+}
+
+#[test]
+fn a_reply_without_code_is_a_syntax_error_that_says_so_and_the_loop_goes_on() {
+    let dir = scratch("no-code");
+    let server = ScriptedServer::start(vec![
+        Answer::ok(openai_reply("First I would check the gripper, then pick up each brick.")),
+        Answer::ok(openai_reply(&with_program(&reference()))),
+    ]);
+    let result = output(generate(&dir, "openai", &server, &[]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/round-0/report.json")).unwrap()).unwrap();
+    assert_eq!(report["errors"][0]["category"], "syntax");
+    assert!(!dir.join("out/round-0/program.py").exists());
+    let feedback = last_user_message(&server.requests()[1].body);
+    assert!(feedback.contains("syntax: the reply holds no program"), "{feedback}");
+}
+
+#[test]
+fn a_missing_key_exits_2_before_any_request() {
+    let dir = scratch("no-key");
+    let server = ScriptedServer::start(vec![Answer::ok(openai_reply(&with_program(&reference())))]);
+    let mut command = generate(&dir, "openai", &server, &[]);
+    command.env_remove("OPENAI_API_KEY");
+    let result = output(command);
+    assert_eq!(result.status.code(), Some(2), "{}", text(&result));
+    assert!(text(&result).contains("no API key for openai: set OPENAI_API_KEY"), "{}", text(&result));
+    assert!(server.requests().is_empty());
+}
+
+#[test]
+fn a_generation_killed_after_round_0_resumes_at_round_1() {
+    let dir = scratch("resume");
+    // Round 0 is answered; round 1's request hangs until the process is killed.
+    let first = ScriptedServer::start(vec![
+        Answer::ok(openai_reply(&with_program(&wrong_parameter()))),
+        Answer::Hang(Duration::from_secs(60)),
+    ]);
+    let mut child = generate(&dir, "openai", &first, &[]).spawn().unwrap();
+    let report = dir.join("out/round-0/report.json");
+    let started = Instant::now();
+    while first.requests().len() < 2 && started.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(report.is_file(), "round 0 finished before round 1 was asked for");
+    child.kill().unwrap();
+    child.wait().unwrap();
+
+    let second = ScriptedServer::start(vec![Answer::ok(openai_reply(&with_program(&reference())))]);
+    let result = output(generate(&dir, "openai", &second, &["--resume"]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    let requests = second.requests();
+    assert_eq!(requests.len(), 1, "round 0 is not asked for again");
+    assert!(last_user_message(&requests[0].body).starts_with("Round 1:"));
+    assert_eq!(requests[0].body["messages"].as_array().unwrap().len(), 4);
+    let transcript = std::fs::read_to_string(dir.join("out/transcript.jsonl")).unwrap();
+    assert_eq!(transcript.lines().filter(|l| l.contains("\"event\":\"prompt\"")).count(), 2, "{transcript}");
+}
+
+#[test]
+fn a_rerun_is_answered_from_the_cache_without_requests() {
+    let dir = scratch("cache");
+    let server = ScriptedServer::start(vec![
+        Answer::ok(openai_reply(&with_program(&wrong_parameter()))),
+        Answer::ok(openai_reply(&with_program(&reference()))),
+        Answer::status(500, "only two answers were scripted"),
+    ]);
+    assert_eq!(output(generate(&dir, "openai", &server, &[])).status.code(), Some(0));
+    assert_eq!(server.requests().len(), 2);
+    std::fs::remove_dir_all(dir.join("out")).unwrap();
+    let result = output(generate(&dir, "openai", &server, &["--retries", "0"]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    assert_eq!(server.requests().len(), 2, "the rerun made no request");
+    let transcript = std::fs::read_to_string(dir.join("out/transcript.jsonl")).unwrap();
+    assert_eq!(transcript.matches("\"cached\":true").count(), 2, "{transcript}");
+}

@@ -1,0 +1,125 @@
+//! Snapshots of every prompt rendered for task 1 (the three methods, both ablations, the
+//! feedback and the performance round), and the API text in them checked against the WIT.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use mortar::prompt::{self, Findings, Method, PromptOptions, api_library};
+use mortar::task::Task;
+
+fn task_1() -> Task {
+    Task::load(&common::root().join("tasks/01-brick-wall.toml")).unwrap()
+}
+
+fn options(method: Method) -> PromptOptions {
+    PromptOptions { method, api: true, coa: true }
+}
+
+fn both(prompt: &prompt::Prompt) -> String {
+    format!("--- system ---\n{}\n--- user ---\n{}", prompt.system, prompt.user)
+}
+
+#[test]
+fn the_initial_prompts_of_the_three_methods() {
+    let task = task_1();
+    for (name, method) in [("hrcpg", Method::Hrcpg), ("flat", Method::Flat), ("cap", Method::Cap)] {
+        let prompt = prompt::initial(&task, &options(method)).unwrap();
+        insta::assert_snapshot!(format!("initial_{name}"), both(&prompt));
+    }
+}
+
+#[test]
+fn the_ablations_leave_out_the_api_library_and_the_chain_of_action() {
+    let task = task_1();
+    let no_api = prompt::initial(&task, &PromptOptions { api: false, ..options(Method::Hrcpg) }).unwrap();
+    assert!(!no_api.user.contains("## API library") && no_api.user.contains("## Chain of Action"));
+    insta::assert_snapshot!("initial_hrcpg_no_api", both(&no_api));
+    let vanilla = prompt::initial(&task, &PromptOptions { coa: false, ..options(Method::Hrcpg) }).unwrap();
+    assert!(vanilla.user.contains("## API library") && !vanilla.user.contains("## Chain of Action"));
+    insta::assert_snapshot!("initial_hrcpg_no_coa", both(&vanilla));
+}
+
+fn findings() -> Findings {
+    serde_json::from_value(serde_json::json!({
+        "errors": [{
+            "category": "wrong_parameter",
+            "message": "condition safe-distance not met: Every grasp and every place is approached from and left to 0.3 m straight above.",
+            "line": 16,
+        }],
+        "conditions": [
+            {"id": "safe-distance", "description": "Every grasp and every place is approached from and left to 0.3 m straight above.",
+             "category": "parameter", "met": false, "detail": "the grasp of brick_1 was approached from +0.250 m vertically"},
+            {"id": "bottom-up", "description": "Bricks are laid in assembly order.", "category": "action", "met": true, "detail": "12 placements in order"},
+        ],
+        "working_time_s": 154.38,
+        "energy_j": 194530.0,
+    }))
+    .unwrap()
+}
+
+#[test]
+fn the_feedback_and_performance_prompts() {
+    let task = task_1();
+    let code = "SAFE_DISTANCE = 0.25\ncheck_gripper()\n";
+    let feedback = prompt::feedback(&task, &options(Method::Hrcpg), 1, code, &findings(), Some("Use 0.3 m.")).unwrap();
+    assert!(feedback.user.contains("wrong_parameter at line 16"));
+    assert!(feedback.user.contains("`safe-distance` (parameter)"));
+    assert!(!feedback.user.contains("`bottom-up`"), "met conditions are not listed");
+    insta::assert_snapshot!("feedback_round_1", both(&feedback));
+    let performance = prompt::performance(&task, &options(Method::Hrcpg), code, &findings()).unwrap();
+    assert!(performance.user.contains("154.4 s"));
+    insta::assert_snapshot!("performance", both(&performance));
+}
+
+#[test]
+fn the_api_text_in_the_prompts_is_the_wit_doc_of_every_function() {
+    let prompt = prompt::initial(&task_1(), &options(Method::Hrcpg)).unwrap();
+    let wit_dir = common::root().join("wit");
+    let mut checked = 0;
+    for function in api_library::functions() {
+        let wit = std::fs::read_to_string(wit_dir.join(format!("{}.wit", function.interface))).unwrap();
+        let kebab = function.name.replace('_', "-");
+        assert!(wit.contains(&format!("{kebab}: func(")), "{kebab} is declared in {}.wit", function.interface);
+        // The doc is the comment right above the declaration, word for word.
+        let lines: Vec<&str> = wit.lines().map(str::trim).collect();
+        let at = lines.iter().position(|l| l.starts_with(&format!("{kebab}: func("))).unwrap();
+        let mut comment: Vec<&str> =
+            lines[..at].iter().rev().take_while(|l| l.starts_with("///")).map(|l| l[3..].trim()).collect();
+        comment.reverse();
+        assert_eq!(function.doc, comment.join(" "));
+        assert!(prompt.user.contains(&format!("- `{}`: {}", function.signature, function.doc)), "{kebab}");
+        checked += 1;
+    }
+    assert_eq!(checked, 19, "every robot function of the WIT");
+}
+
+#[test]
+fn every_parameter_the_api_library_names_is_accepted_by_python_as_a_keyword() {
+    let mut checked = 0;
+    for function in api_library::functions() {
+        let inner = function.signature.trim_end_matches(')').split_once('(').map(|(_, p)| p).unwrap_or_default();
+        let arguments: Vec<String> = inner
+            .split(", ")
+            .filter(|p| !p.is_empty())
+            .map(|param| {
+                let value = match param {
+                    "assembly_order" => "1",
+                    p if p.ends_with("_name") => "\"brick_1\"",
+                    "area_position" => "[1.0, 0.0, 0.5]",
+                    _ => "[1.5, 0.0, 1.0, 0.0, 0.0, 0.0]",
+                };
+                format!("{param}={value}")
+            })
+            .collect();
+        let source = format!(
+            "try:\n    {}({})\nexcept (LookupError, ValueError, NotImplementedError, RuntimeError):\n    pass\n",
+            function.name,
+            arguments.join(", ")
+        );
+        let report = common::report_of(&source);
+        assert_eq!(report["executable"], true, "{source}: {:#}", report["termination"]);
+        checked += 1;
+    }
+    assert_eq!(checked, 19);
+}
