@@ -239,3 +239,82 @@ fn a_rerun_is_answered_from_the_cache_without_requests() {
     let transcript = std::fs::read_to_string(dir.join("out/transcript.jsonl")).unwrap();
     assert_eq!(transcript.matches("\"cached\":true").count(), 2, "{transcript}");
 }
+
+/// A folder with copies of tasks 0 and 1 whose robot is named by its absolute path.
+fn two_tasks(dir: &Path) -> PathBuf {
+    let tasks = dir.join("tasks");
+    std::fs::create_dir_all(&tasks).unwrap();
+    let robot = common::root().join("robots/abb-irb6700-235-265.toml");
+    for name in ["00-pick-and-place", "01-brick-wall"] {
+        let text = std::fs::read_to_string(common::root().join(format!("tasks/{name}.toml")))
+            .unwrap()
+            .replace("\"../robots/abb-irb6700-235-265.toml\"", &format!("{:?}", robot.display().to_string()));
+        std::fs::write(tasks.join(format!("{name}.toml")), text).unwrap();
+    }
+    tasks
+}
+
+#[test]
+fn eval_over_two_tasks_and_two_methods_writes_tables_and_charts_and_reruns_without_requests() {
+    let dir = scratch("eval");
+    let tasks = two_tasks(&dir);
+    let program = |task: &str| Answer::ok(openai_reply(&with_program(&common::reference_of(task))));
+    // Task 0 is solved at once; task 1's first program has a wrong parameter, its
+    // feedback round fixes it.
+    let server = ScriptedServer::start(vec![Answer::ByContent(vec![
+        ("Round 1:".into(), program(TASK)),
+        ("brick_3 from storage".into(), program("tasks/00-pick-and-place.toml")),
+        ("brick_12, each".into(), Answer::ok(openai_reply(&with_program(&wrong_parameter())))),
+    ])]);
+    let eval = || {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_mortar"));
+        command
+            .args(["eval", "--methods", "hrcpg,flat", "--settings", "full", "--samples", "1"])
+            .args(["--provider", "openai", "--model", "test-model", "--base-url", &server.url])
+            .arg("--tasks")
+            .arg(&tasks)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .arg("--llm-cache")
+            .arg(dir.join("llm-cache"))
+            .arg("--cache-dir")
+            .arg(common::cache_dir())
+            .env("OPENAI_API_KEY", "test-key");
+        output(command)
+    };
+    let first = eval();
+    assert_eq!(first.status.code(), Some(0), "{}", text(&first));
+    assert!(text(&first).contains("4 cells, 4 solved"), "{}", text(&first));
+    assert!(text(&first).contains("] 4/4 01-brick-wall flat full sample 0: met in round 1"), "{}", text(&first));
+    assert_eq!(server.requests().len(), 6);
+
+    let out = dir.join("out");
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    assert!(csv.lines().nth(1).unwrap().starts_with("00-pick-and-place,hrcpg,full,0,true,0,1,0,0,0,0,0,"), "{csv}");
+    assert!(csv.lines().nth(3).unwrap().starts_with("01-brick-wall,hrcpg,full,0,true,1,2,0,0,0,1,1,"), "{csv}");
+    let results: Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(results.as_array().unwrap().len(), 4);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for part in [
+        "(Table 5 layout)",
+        "| hrcpg | full | 0.00 | 0.00 | 0.00 | 0.50 | 0.50 | 2/2 |",
+        "(Fig. 9)",
+        "(Fig. 11)",
+        "| flat | 50 % | 100 % |",
+        "(Fig. 8)",
+        "| hrcpg | 1.50 | 0.50 |",
+    ] {
+        assert!(report.contains(part), "{part} missing from\n{report}");
+    }
+    for chart in ["errors-by-type", "solved-by-round", "prompts-errors-lines"] {
+        let svg = std::fs::read_to_string(out.join(format!("charts/{chart}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{chart}");
+        assert!(svg.contains("hrcpg") && svg.contains("flat"), "{chart} names both methods");
+    }
+
+    let second = eval();
+    assert_eq!(second.status.code(), Some(0), "{}", text(&second));
+    assert_eq!(server.requests().len(), 6, "the rerun made no new request");
+    assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), csv);
+}

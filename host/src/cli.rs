@@ -1,7 +1,8 @@
-//! Command-line interface: `mortar run`, `tasks`, `check`, `suite`, `bench`, `generate`.
+//! Command-line interface: `mortar run`, `tasks`, `check`, `suite`, `bench`, `generate`, `eval`.
 //! Exit codes: 0 success, 1 the program or the task failed, 2 bad input or usage.
 
 mod bench;
+mod eval;
 mod generate;
 mod summary;
 mod tasks;
@@ -41,6 +42,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Let an LLM write the task's program, round by round, with the sandbox's findings as feedback.
     Generate(generate::GenerateArgs),
+    /// Run the closed loop over tasks × methods × settings × samples and report as the paper does.
+    Eval(eval::EvalArgs),
 }
 
 #[derive(Args)]
@@ -97,6 +100,7 @@ pub fn main() -> ExitCode {
         Command::Suite(args) => tasks::suite(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Generate(args) => generate::run(&args),
+        Command::Eval(args) => eval::run(&args),
     }
 }
 

@@ -15,6 +15,8 @@ pub enum Answer {
     Http { status: u16, headers: Vec<(String, String)>, body: String },
     /// Wait this long before answering 200 with an empty JSON object.
     Hang(Duration),
+    /// The answer paired with the first text the request's body contains.
+    ByContent(Vec<(String, Answer)>),
 }
 
 impl Answer {
@@ -99,7 +101,14 @@ fn serve(stream: TcpStream, answer: Option<Answer>, recorded: &Mutex<Vec<Recorde
     if reader.read_exact(&mut body).is_err() {
         return;
     }
-    let body = serde_json::from_slice(&body).unwrap_or(Value::Null);
+    let body: Value = serde_json::from_slice(&body).unwrap_or(Value::Null);
+    let answer = match answer {
+        Some(Answer::ByContent(choices)) => {
+            let text = body.to_string();
+            choices.into_iter().find(|(needle, _)| text.contains(needle.as_str())).map(|(_, answer)| answer)
+        }
+        other => other,
+    };
     if let Ok(mut all) = recorded.lock() {
         all.push(Recorded { path, headers, body });
     }
@@ -109,7 +118,7 @@ fn serve(stream: TcpStream, answer: Option<Answer>, recorded: &Mutex<Vec<Recorde
             std::thread::sleep(duration);
             (200, Vec::new(), "{}".to_owned())
         }
-        None => (500, Vec::new(), "no script".to_owned()),
+        Some(Answer::ByContent(_)) | None => (500, Vec::new(), "no script".to_owned()),
     };
     let mut response = format!(
         "HTTP/1.1 {status} Scripted\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n",

@@ -88,6 +88,9 @@ pub struct ProviderConfig {
     /// header, when the server sends one, is used instead).
     pub backoff: Duration,
     pub max_tokens: u32,
+    /// The sample index of an evaluation cell: 0 asks for the deterministic answer
+    /// (temperature 0); later samples ask for varied ones (and differ in the cache).
+    pub sample: u32,
     /// Where requests and replies are cached; none disables the cache.
     pub cache_dir: Option<PathBuf>,
 }
@@ -148,6 +151,7 @@ impl ProviderConfig {
             retries: 3,
             backoff: Duration::from_secs(1),
             max_tokens: 4096,
+            sample: 0,
             cache_dir: None,
         })
     }

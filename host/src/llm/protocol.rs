@@ -21,23 +21,39 @@ fn role(role: Role) -> &'static str {
     }
 }
 
-/// The request body; deterministic (temperature 0) so that a cached reply stands for a rerun.
+/// Temperature of later samples of an evaluation cell.
+const SAMPLING_TEMPERATURE: f64 = 0.7;
+
+/// The request body: sample 0 is deterministic (temperature 0), so that a cached reply
+/// stands for a rerun; later samples are sampled (and, for OpenAI, seeded by their index).
 pub fn body(config: &ProviderConfig, conversation: &Conversation) -> Value {
     let messages: Vec<Value> =
         conversation.messages.iter().map(|m| json!({"role": role(m.role), "content": m.content})).collect();
+    let temperature = if config.sample == 0 { 0.0 } else { SAMPLING_TEMPERATURE };
     match config.kind {
         ProviderKind::Openai => {
             let mut all = vec![json!({"role": "system", "content": conversation.system})];
             all.extend(messages);
-            json!({"model": config.model, "messages": all, "temperature": 0, "max_tokens": config.max_tokens})
+            let mut body = json!({"model": config.model, "messages": all, "temperature": temperature, "max_tokens": config.max_tokens});
+            if config.sample > 0 {
+                body["seed"] = json!(config.sample);
+            }
+            body
         }
-        ProviderKind::Anthropic => json!({
-            "model": config.model,
-            "system": conversation.system,
-            "messages": messages,
-            "temperature": 0,
-            "max_tokens": config.max_tokens,
-        }),
+        ProviderKind::Anthropic => {
+            let mut body = json!({
+                "model": config.model,
+                "system": conversation.system,
+                "messages": messages,
+                "temperature": temperature,
+                "max_tokens": config.max_tokens,
+            });
+            if config.sample > 0 {
+                // Anthropic has no seed: the sample index keeps the cache entries apart.
+                body["metadata"] = json!({"user_id": format!("mortar-sample-{}", config.sample)});
+            }
+            body
+        }
     }
 }
 

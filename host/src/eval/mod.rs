@@ -1,0 +1,228 @@
+//! `mortar eval`: the paper's experiments as one command. Every cell (task × method ×
+//! setting × sample) runs the closed loop in a folder of its own, so an interrupted
+//! evaluation resumes cell by cell (a finished cell is read back, not rerun) and the LLM
+//! cache answers any request made before. The raw results go to CSV and JSON, the
+//! summary to a report with tables and SVG charts (see [`report`]).
+
+pub mod report;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::feedback_loop::{FeedbackLoop, LoopError, LoopSettings};
+use crate::llm::{Client, ProviderConfig};
+use crate::prompt::{Findings, Method, PromptOptions};
+use crate::sandbox::{Limits, Sandbox};
+use crate::task::Task;
+
+/// A prompt setting: the full prompt or one of the ablations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Setting {
+    /// API library and Chain of Action.
+    Full,
+    /// Without the API library.
+    NoApi,
+    /// Without the Chain of Action ("vanilla").
+    NoCoa,
+}
+
+impl Setting {
+    pub fn name(self) -> &'static str {
+        match self {
+            Setting::Full => "full",
+            Setting::NoApi => "no-api",
+            Setting::NoCoa => "no-coa",
+        }
+    }
+
+    fn options(self, method: Method) -> PromptOptions {
+        PromptOptions { method, api: self != Setting::NoApi, coa: self != Setting::NoCoa }
+    }
+}
+
+/// The four error types, in report order.
+pub const ERROR_TYPES: [&str; 4] = ["syntax", "runtime", "wrong_action", "wrong_parameter"];
+
+/// One cell's result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CellResult {
+    pub task: String,
+    pub method: String,
+    pub setting: String,
+    pub sample: u32,
+    pub met: bool,
+    /// The round in which every condition was first met.
+    pub solved_at_round: Option<u32>,
+    /// Prompts sent (one per round).
+    pub prompts: u32,
+    /// Errors of the first program, by type (syntax, runtime, wrong action, wrong parameter).
+    pub first_errors: [u32; 4],
+    /// Errors over all rounds.
+    pub total_errors: u32,
+    /// Lines of the last program (non-empty lines).
+    pub lines_of_code: u32,
+    /// Condition recall of the last program.
+    pub condition_recall: f64,
+    /// Working time of the last program, simulated seconds.
+    pub working_time_s: f64,
+    /// An LLM failure that ended the cell, if one did.
+    pub llm_error: Option<String>,
+}
+
+/// What to evaluate.
+pub struct EvalPlan {
+    pub tasks: Vec<Task>,
+    pub methods: Vec<Method>,
+    pub settings: Vec<Setting>,
+    pub samples: u32,
+    pub rounds: u32,
+    pub provider: ProviderConfig,
+    pub out_dir: PathBuf,
+    pub limits: Limits,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    #[error(transparent)]
+    Loop(#[from] LoopError),
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{0}")]
+    Llm(#[from] crate::llm::LlmError),
+}
+
+impl EvalPlan {
+    fn cell_dir(&self, task: &Task, method: Method, setting: Setting, sample: u32) -> PathBuf {
+        self.out_dir
+            .join("cells")
+            .join(&task.file.id)
+            .join(format!("{}-{}", method.name(), setting.name()))
+            .join(format!("sample-{sample}"))
+    }
+
+    /// Runs every cell (resuming where an earlier run stopped) and writes the results
+    /// and the report.
+    pub fn run(&self, sandbox: &Sandbox) -> Result<Vec<CellResult>, EvalError> {
+        let mut cells = Vec::new();
+        for task in &self.tasks {
+            for &method in &self.methods {
+                for &setting in &self.settings {
+                    for sample in 0..self.samples {
+                        cells.push((task, method, setting, sample));
+                    }
+                }
+            }
+        }
+        let mut results = Vec::with_capacity(cells.len());
+        for (index, (task, method, setting, sample)) in cells.iter().enumerate() {
+            let dir = self.cell_dir(task, *method, *setting, *sample);
+            let mut provider = self.provider.clone();
+            provider.sample = *sample;
+            let client = Client::new(provider)?;
+            let settings = LoopSettings {
+                options: setting.options(*method),
+                rounds: self.rounds,
+                optimize: false,
+                interactive: false,
+                out_dir: dir.clone(),
+                resume: true,
+                limits: self.limits.clone(),
+            };
+            let outcome = FeedbackLoop::new(task, &client, sandbox, settings).run();
+            let llm_error = match outcome {
+                Ok(_) => None,
+                Err(LoopError::Llm { source, .. }) => Some(format!("{}: {source}", source.category())),
+                Err(other) => return Err(other.into()),
+            };
+            let result = read_cell(&dir, task, *method, *setting, *sample, llm_error)?;
+            progress(index + 1, cells.len(), &result);
+            results.push(result);
+        }
+        self.write(&results)?;
+        Ok(results)
+    }
+
+    fn write(&self, results: &[CellResult]) -> Result<(), EvalError> {
+        let write = |name: &str, text: &str| {
+            let path = self.out_dir.join(name);
+            crate::atomic_write::write(&path, text.as_bytes()).map_err(|source| EvalError::Io { path, source })
+        };
+        write("results.json", &(serde_json::to_string_pretty(results).unwrap_or_default() + "\n"))?;
+        write("results.csv", &report::csv(results))?;
+        let charts = self.out_dir.join("charts");
+        std::fs::create_dir_all(&charts).map_err(|source| EvalError::Io { path: charts.clone(), source })?;
+        for (name, svg) in report::charts(results, self.rounds) {
+            write(&format!("charts/{name}.svg"), &svg)?;
+        }
+        write("report.md", &report::markdown(results, self.rounds))
+    }
+}
+
+/// Reads a finished cell back from its folder: every round's report, the last program.
+fn read_cell(
+    dir: &Path,
+    task: &Task,
+    method: Method,
+    setting: Setting,
+    sample: u32,
+    llm_error: Option<String>,
+) -> Result<CellResult, EvalError> {
+    let mut rounds: Vec<(u32, Findings, bool)> = Vec::new();
+    for round in 0.. {
+        let path = dir.join(format!("round-{round}/report.json"));
+        let Ok(text) = std::fs::read_to_string(&path) else { break };
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+        let Ok(findings) = serde_json::from_value::<Findings>(value.clone()) else { break };
+        let met =
+            value["executable"] == true && findings.errors.is_empty() && findings.conditions.iter().all(|c| c.met);
+        rounds.push((round, findings, met));
+    }
+    let count = |findings: &Findings, kind: &str| findings.errors.iter().filter(|e| e.category == kind).count() as u32;
+    let first_errors = rounds.first().map_or([0; 4], |(_, f, _)| ERROR_TYPES.map(|kind| count(f, kind)));
+    let last_round = rounds.last().map(|(round, _, _)| *round);
+    let last_program = last_round
+        .and_then(|round| std::fs::read_to_string(dir.join(format!("round-{round}/program.py"))).ok())
+        .unwrap_or_default();
+    let solved_at_round = rounds.iter().find(|(_, _, met)| *met).map(|(round, _, _)| *round);
+    let last = rounds.last().map(|(_, findings, _)| findings);
+    Ok(CellResult {
+        task: task.file.id.clone(),
+        method: method.name().to_owned(),
+        setting: setting.name().to_owned(),
+        sample,
+        met: solved_at_round.is_some(),
+        solved_at_round,
+        prompts: rounds.len() as u32,
+        first_errors,
+        total_errors: rounds.iter().map(|(_, f, _)| f.errors.len() as u32).sum(),
+        lines_of_code: last_program.lines().filter(|l| !l.trim().is_empty()).count() as u32,
+        condition_recall: last.map_or(0.0, |f| {
+            let met = f.conditions.iter().filter(|c| c.met).count();
+            if f.conditions.is_empty() { 0.0 } else { met as f64 / f.conditions.len() as f64 }
+        }),
+        working_time_s: last.map_or(0.0, |f| f.working_time_s),
+        llm_error,
+    })
+}
+
+/// A progress bar line on stderr after each cell.
+fn progress(done: usize, total: usize, result: &CellResult) {
+    const WIDTH: usize = 24;
+    let filled = done * WIDTH / total.max(1);
+    let verdict = match (&result.llm_error, result.solved_at_round) {
+        (Some(error), _) => format!("LLM failed ({error})"),
+        (None, Some(round)) => format!("met in round {round}"),
+        (None, None) => format!("not met after {} prompts", result.prompts),
+    };
+    eprintln!(
+        "[{}{}] {done}/{total} {} {} {} sample {}: {verdict}",
+        "#".repeat(filled),
+        ".".repeat(WIDTH - filled),
+        result.task,
+        result.method,
+        result.setting,
+        result.sample
+    );
+}
