@@ -318,3 +318,47 @@ fn eval_over_two_tasks_and_two_methods_writes_tables_and_charts_and_reruns_witho
     assert_eq!(server.requests().len(), 6, "the rerun made no new request");
     assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), csv);
 }
+
+#[test]
+fn the_performance_round_keeps_a_faster_program_that_still_meets_every_condition() {
+    let dir = scratch("optimize");
+    let faster = reference().trim_end().trim_end_matches("go_home()").to_owned();
+    let server = ScriptedServer::start(vec![
+        Answer::ok(openai_reply(&with_program(&reference()))),
+        Answer::ok(openai_reply(&with_program(&faster))),
+    ]);
+    let result = output(generate(&dir, "openai", &server, &["--optimize"]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    assert!(
+        text(&result).contains("working time: 154.4 s before the performance round, 153.3 s after"),
+        "{}",
+        text(&result)
+    );
+    let prompt = std::fs::read_to_string(dir.join("out/round-1/prompt.md")).unwrap();
+    assert!(prompt.contains("Make the robot work faster") && prompt.contains("154.4 s"), "{prompt}");
+    assert_eq!(std::fs::read_to_string(dir.join("out/final.py")).unwrap().trim_end(), faster.trim_end());
+}
+
+#[test]
+fn interactive_guidance_from_the_user_joins_the_next_feedback() {
+    let dir = scratch("interactive");
+    let server = ScriptedServer::start(vec![
+        Answer::ok(openai_reply(&with_program(&wrong_parameter()))),
+        Answer::ok(openai_reply(&with_program(&reference()))),
+    ]);
+    let mut command = generate(&dir, "openai", &server, &["--interactive"]);
+    command
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    let mut child = command.spawn().unwrap();
+    {
+        use std::io::Write;
+        let mut stdin = child.stdin.take().unwrap();
+        stdin.write_all(b"Keep the safe distance at 0.3 m.\n").unwrap();
+    }
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    let feedback = last_user_message(&server.requests()[1].body);
+    assert!(feedback.contains("## Guidance from the user\nKeep the safe distance at 0.3 m."), "{feedback}");
+}
