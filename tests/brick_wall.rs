@@ -7,7 +7,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{condition, unmet};
+use common::{condition, errors, unmet};
 use mortar::task::Task;
 use serde_json::Value;
 
@@ -212,4 +212,37 @@ fn opw_parameters_that_disagree_with_the_urdf_are_refused() {
         "{error}"
     );
     assert!(error.contains("65.0 mm"), "{error}");
+}
+
+/// The low-level policy of the hierarchical method: the program's own `move_to`, on the
+/// primitive level.
+const OWN_MOVE_TO: &str = "def move_to(object_position):\n    fraction = compute_cartesian_path([object_position])\n    if fraction < 1.0:\n        raise RuntimeError(f\"only {fraction} of the straight path can be followed\")\n    execute()\n\n\n";
+
+#[test]
+fn a_program_s_own_move_to_on_the_primitive_level_replaces_the_robot_s_and_builds_the_wall() {
+    let report = report_of(&format!("{OWN_MOVE_TO}{}", common::reference_of(TASK)));
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+    let actions: Vec<&str> =
+        report["trace"].as_array().unwrap().iter().map(|e| e["action"].as_str().unwrap()).collect();
+    assert!(!actions.contains(&"move_to"), "the robot's move_to was never called");
+    assert_eq!(actions.iter().filter(|a| **a == "compute_cartesian_path").count(), 72);
+    assert_eq!(actions.iter().filter(|a| **a == "execute").count(), 72);
+}
+
+#[test]
+fn the_safety_policy_checks_every_primitive_motion() {
+    // Straight down through the storage table: no part of the path can be followed, and
+    // nothing is left to execute.
+    let report = report_of(
+        "p = get_pick_position(\"brick_1\")\nprint(compute_cartesian_path([[p[0], p[1], 0.1, p[3], p[4], p[5]]]))\nexecute()\n",
+    );
+    assert_eq!(report["output"], "0.0\n");
+    let found = errors(&report);
+    assert_eq!((found[0].0.as_str(), found[0].1), ("wrong_action", Some(3)));
+    assert!(found[0].2.contains("execute(): nothing is planned"), "{}", found[0].2);
+    // A joint motion that ends inside the table is refused when it is planned.
+    let report = report_of("p = get_pick_position(\"brick_1\")\nplan_to_pose([p[0], p[1], 0.3, p[3], p[4], p[5]])\n");
+    let refused = errors(&report);
+    assert_eq!((refused[0].0.as_str(), refused[0].1), ("wrong_parameter", Some(2)));
+    assert!(refused[0].2.contains("plan_to_pose: collision"), "{}", refused[0].2);
 }

@@ -362,3 +362,12 @@ fn interactive_guidance_from_the_user_joins_the_next_feedback() {
     let feedback = last_user_message(&server.requests()[1].body);
     assert!(feedback.contains("## Guidance from the user\nKeep the safe distance at 0.3 m."), "{feedback}");
 }
+
+#[test]
+fn a_server_that_is_not_there_is_unreachable() {
+    let dir = scratch("unreachable");
+    let absent = ScriptedServer::absent();
+    let result = output(generate(&dir, "openai", &absent, &["--retries", "0"]));
+    assert_eq!(result.status.code(), Some(1), "{}", text(&result));
+    assert!(text(&result).contains("(unreachable)") && text(&result).contains("cannot reach"), "{}", text(&result));
+}

@@ -13,7 +13,7 @@ fn task_1() -> Task {
 }
 
 fn options(method: Method) -> PromptOptions {
-    PromptOptions { method, api: true, coa: true }
+    PromptOptions { method, api: true, coa: true, low_level: false }
 }
 
 fn both(prompt: &prompt::Prompt) -> String {
@@ -27,6 +27,19 @@ fn the_initial_prompts_of_the_three_methods() {
         let prompt = prompt::initial(&task, &options(method)).unwrap();
         insta::assert_snapshot!(format!("initial_{name}"), both(&prompt));
     }
+}
+
+#[test]
+fn the_low_level_prompt_lists_the_primitive_level_and_the_robot_limits() {
+    let task = task_1();
+    let prompt = prompt::low_level(&task, &options(Method::Hrcpg)).unwrap();
+    for primitive in api_library::primitive_level() {
+        assert!(prompt.user.contains(&format!("`{}`", primitive.signature)), "{}", primitive.name);
+    }
+    assert!(prompt.user.contains("joint 2: -65° to 85°, at most 90 °/s"), "{}", prompt.user);
+    insta::assert_snapshot!("low_level", both(&prompt));
+    let both_parts = prompt::initial(&task, &PromptOptions { low_level: true, ..options(Method::Hrcpg) }).unwrap();
+    assert!(both_parts.user.contains("## Your role") && both_parts.user.contains("## Low-level policies"));
 }
 
 #[test]
@@ -77,7 +90,7 @@ fn the_api_text_in_the_prompts_is_the_wit_doc_of_every_function() {
     let prompt = prompt::initial(&task_1(), &options(Method::Hrcpg)).unwrap();
     let wit_dir = common::root().join("wit");
     let mut checked = 0;
-    for function in api_library::functions() {
+    for function in api_library::action_level() {
         let wit = std::fs::read_to_string(wit_dir.join(format!("{}.wit", function.interface))).unwrap();
         let kebab = function.name.replace('_', "-");
         assert!(wit.contains(&format!("{kebab}: func(")), "{kebab} is declared in {}.wit", function.interface);
@@ -91,7 +104,7 @@ fn the_api_text_in_the_prompts_is_the_wit_doc_of_every_function() {
         assert!(prompt.user.contains(&format!("- `{}`: {}", function.signature, function.doc)), "{kebab}");
         checked += 1;
     }
-    assert_eq!(checked, 19, "every robot function of the WIT");
+    assert_eq!(checked, 19, "every action-level function of the WIT");
 }
 
 #[test]
@@ -121,5 +134,5 @@ fn every_parameter_the_api_library_names_is_accepted_by_python_as_a_keyword() {
         assert_eq!(report["executable"], true, "{source}: {:#}", report["termination"]);
         checked += 1;
     }
-    assert_eq!(checked, 19);
+    assert_eq!(checked, 26, "both levels");
 }

@@ -22,6 +22,13 @@ pub enum Action {
     TurnOffSuctionPump,
     CheckGripper,
     IsHolding,
+    GetCurrentPose,
+    GetCurrentJoints,
+    SetVelocityScaling(f64),
+    PlanToPose(Pose),
+    PlanToJoints(Vec<f64>),
+    ComputeCartesianPath(Vec<Pose>),
+    Execute,
     NavigateTo(Position),
     FlyTo(Position),
     TakeOff,
@@ -49,6 +56,13 @@ impl Action {
             Action::NavigateTo(_) => "navigate_to",
             Action::FlyTo(_) => "fly_to",
             Action::IsHolding => "is_holding",
+            Action::GetCurrentPose => "get_current_pose",
+            Action::GetCurrentJoints => "get_current_joints",
+            Action::SetVelocityScaling(_) => "set_max_velocity_scaling_factor",
+            Action::PlanToPose(_) => "plan_to_pose",
+            Action::PlanToJoints(_) => "plan_to_joints",
+            Action::ComputeCartesianPath(_) => "compute_cartesian_path",
+            Action::Execute => "execute",
             Action::TakeOff => "take_off",
             Action::Land => "land",
             Action::WaitForSignal => "wait_for_signal",
@@ -67,7 +81,14 @@ impl Action {
             Action::MoveTo(pose) | Action::MoveJoints(pose) => {
                 json!({ "object_position": pose.as_array() })
             }
-            Action::SlideTo(pose) | Action::LiftTo(pose) => json!({ "target": pose.as_array() }),
+            Action::SlideTo(pose) | Action::LiftTo(pose) | Action::PlanToPose(pose) => {
+                json!({ "target": pose.as_array() })
+            }
+            Action::SetVelocityScaling(factor) => json!({ "factor": factor }),
+            Action::PlanToJoints(joints) => json!({ "joints": joints }),
+            Action::ComputeCartesianPath(waypoints) => {
+                json!({ "waypoints": waypoints.iter().map(Pose::as_array).collect::<Vec<_>>() })
+            }
             Action::NavigateTo(p) | Action::FlyTo(p) => json!({ "area_position": p.as_array() }),
             _ => json!({}),
         }
@@ -79,6 +100,8 @@ impl Action {
 pub enum ActionValue {
     Nothing,
     Flag(bool),
+    Number(f64),
+    Numbers(Vec<f64>),
     Position(Position),
     Pose(Pose),
 }

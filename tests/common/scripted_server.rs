@@ -70,6 +70,12 @@ impl ScriptedServer {
         Self { url, requests }
     }
 
+    /// The address of a port that was free a moment ago: nothing listens there.
+    pub fn absent() -> Self {
+        let port = TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map(|a| a.port()).unwrap_or(9);
+        Self { url: format!("http://127.0.0.1:{port}"), requests: Arc::new(Mutex::new(Vec::new())) }
+    }
+
     pub fn requests(&self) -> Vec<Recorded> {
         self.requests.lock().map(|r| r.clone()).unwrap_or_default()
     }

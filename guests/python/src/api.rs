@@ -5,7 +5,7 @@ use monty_types::{ExcType, MontyException, MontyObject};
 
 use crate::convert;
 use crate::mortar::robot::types::ActionError;
-use crate::mortar::robot::{arm, collaboration, effector, mobility, perception};
+use crate::mortar::robot::{arm, collaboration, effector, mobility, motion, perception};
 
 /// What kind of value a parameter takes; decides the conversion and the error text.
 #[derive(Clone, Copy)]
@@ -14,6 +14,9 @@ enum Kind {
     Order,
     Pose,
     Position,
+    Number,
+    Numbers,
+    Poses,
 }
 
 /// One robot function as Python sees it.
@@ -42,6 +45,13 @@ const FUNCTIONS: &[Function] = &[
     Function { name: "take_off", params: &[] },
     Function { name: "land", params: &[] },
     Function { name: "wait_for_signal", params: &[] },
+    Function { name: "get_current_pose", params: &[] },
+    Function { name: "get_current_joints", params: &[] },
+    Function { name: "set_max_velocity_scaling_factor", params: &[("factor", Kind::Number)] },
+    Function { name: "plan_to_pose", params: &[("target", Kind::Pose)] },
+    Function { name: "plan_to_joints", params: &[("joints", Kind::Numbers)] },
+    Function { name: "compute_cartesian_path", params: &[("waypoints", Kind::Poses)] },
+    Function { name: "execute", params: &[] },
 ];
 
 /// Whether `name` is a robot function.
@@ -63,6 +73,9 @@ enum Arg {
     Order(i64),
     Pose(crate::mortar::robot::types::Pose),
     Position(crate::mortar::robot::types::Position),
+    Number(f64),
+    Numbers(Vec<f64>),
+    Poses(Vec<crate::mortar::robot::types::Pose>),
 }
 
 /// Calls the robot function `name` with Python arguments.
@@ -82,6 +95,9 @@ pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObjec
             Kind::Order => convert::integer(value, &what).map(Arg::Order),
             Kind::Pose => convert::pose(value).map(Arg::Pose),
             Kind::Position => convert::position(value).map(Arg::Position),
+            Kind::Number => convert::number(value, &what).map(Arg::Number),
+            Kind::Numbers => convert::number_list(value, &what).map(Arg::Numbers),
+            Kind::Poses => convert::pose_list(value).map(Arg::Poses),
         }
         .map_err(|message| CallError::Action(ActionError::InvalidArgument(message)))?;
         converted.push(arg);
@@ -157,6 +173,17 @@ fn dispatch(name: &str, args: &[Arg]) -> Result<MontyObject, ActionError> {
         ("take_off", []) => none(mobility::take_off()),
         ("land", []) => none(mobility::land()),
         ("wait_for_signal", []) => none(collaboration::wait_for_signal()),
+        ("get_current_pose", []) => Ok(convert::pose_to_python(&motion::get_current_pose())),
+        ("get_current_joints", []) => motion::get_current_joints().map(|joints| convert::floats(&joints)),
+        ("set_max_velocity_scaling_factor", [Arg::Number(factor)]) => {
+            none(motion::set_max_velocity_scaling_factor(*factor))
+        }
+        ("plan_to_pose", [Arg::Pose(pose)]) => motion::plan_to_pose(*pose).map(MontyObject::Float),
+        ("plan_to_joints", [Arg::Numbers(joints)]) => motion::plan_to_joints(joints).map(MontyObject::Float),
+        ("compute_cartesian_path", [Arg::Poses(waypoints)]) => {
+            motion::compute_cartesian_path(waypoints).map(MontyObject::Float)
+        }
+        ("execute", []) => none(motion::execute()),
         _ => Err(ActionError::InvalidArgument(format!("{name}(): the interpreter has no binding for these arguments"))),
     }
 }

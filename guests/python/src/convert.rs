@@ -71,7 +71,34 @@ pub fn position_to_python(position: &Position) -> MontyObject {
     floats(&[position.x, position.y, position.z])
 }
 
-fn floats(values: &[f64]) -> MontyObject {
+/// A number argument.
+pub fn number(value: &MontyObject, what: &str) -> Result<f64, ConvertError> {
+    match value {
+        MontyObject::Float(number) => Ok(*number),
+        #[allow(clippy::cast_precision_loss)]
+        MontyObject::Int(number) => Ok(*number as f64),
+        other => Err(format!("{what} must be a number, got {}", type_name(other))),
+    }
+}
+
+/// A list of numbers of any length (joint values).
+pub fn number_list(value: &MontyObject, what: &str) -> Result<Vec<f64>, ConvertError> {
+    match value {
+        MontyObject::List(items) | MontyObject::Tuple(items) => numbers(value, items.len(), what),
+        other => Err(format!("{what} must be a list of numbers, got {}", type_name(other))),
+    }
+}
+
+/// A list of poses (waypoints).
+pub fn pose_list(value: &MontyObject) -> Result<Vec<Pose>, ConvertError> {
+    match value {
+        MontyObject::List(items) | MontyObject::Tuple(items) => items.iter().map(pose).collect(),
+        other => Err(format!("the waypoints must be a list of poses, got {}", type_name(other))),
+    }
+}
+
+/// Numbers as a Python list.
+pub fn floats(values: &[f64]) -> MontyObject {
     MontyObject::List(values.iter().copied().map(MontyObject::Float).collect())
 }
 

@@ -6,6 +6,7 @@ mod collaboration;
 mod console;
 mod effector;
 mod mobility;
+mod motion;
 mod perception;
 
 pub use console::CapturedOutput;

@@ -51,12 +51,22 @@ struct Person {
     done: usize,
 }
 
+/// A motion planned at the primitive level, waiting for `execute`.
+struct PendingPlan {
+    plan: Plan,
+    /// Whether it is a straight-line (Cartesian) path.
+    cartesian: bool,
+}
+
 /// Robot, world, simulated clock and trace of one run.
 pub struct Cell {
     pub robot: Robot,
     pub world: World,
     targets: Vec<(i64, String, Pose)>,
     person: Option<Person>,
+    pending: Option<PendingPlan>,
+    /// The primitive level's velocity scaling of arm motions, in (0, 1].
+    velocity_scaling: f64,
     clock_s: f64,
     trace: Vec<TraceEntry>,
     drift: Option<Vec<Drift>>,
@@ -77,6 +87,8 @@ impl Cell {
             world: World::from_task(&task.file),
             targets,
             person,
+            pending: None,
+            velocity_scaling: 1.0,
             clock_s: 0.0,
             trace: Vec::new(),
             drift: None,
@@ -155,23 +167,53 @@ impl Cell {
             Action::MoveTo(target) => {
                 check_pose(target)?;
                 let plan = self.robot.plan_linear("move_to", target, None)?;
-                self.execute_plan(plan, &[])
+                self.arm_motion(plan)
             }
             Action::MoveJoints(target) => {
                 check_pose(target)?;
                 let plan = self.robot.plan_joints_to(target)?;
-                self.execute_plan(plan, &[])
+                self.arm_motion(plan)
             }
             Action::GoHome => {
                 let plan = self.robot.plan_home()?;
-                self.execute_plan(plan, &[])
+                self.arm_motion(plan)
             }
             Action::SlideTo(target) | Action::LiftTo(target) => {
                 check_pose(target)?;
                 let mode = if matches!(action, Action::SlideTo(_)) { ContactMode::Slide } else { ContactMode::Lift };
                 let plan = self.robot.plan_contact(mode, target)?;
-                self.execute_plan(plan, &[])
+                self.arm_motion(plan)
             }
+            Action::GetCurrentPose => Ok(Done::value(ActionValue::Pose(self.robot.tool_pose()))),
+            Action::GetCurrentJoints => {
+                self.robot.arm_for("get_current_joints")?;
+                Ok(Done::value(ActionValue::Numbers(self.robot.joints.to_vec())))
+            }
+            Action::SetVelocityScaling(factor) => {
+                if !(*factor > 0.0 && *factor <= 1.0) {
+                    return Err(ActionError::invalid_argument(format!(
+                        "set_max_velocity_scaling_factor(): the factor must be in (0, 1], got {factor}"
+                    )));
+                }
+                self.velocity_scaling = *factor;
+                Ok(Done::value(ActionValue::Nothing))
+            }
+            Action::PlanToPose(target) => {
+                check_pose(target)?;
+                let plan = self.robot.plan_joints_to(target)?;
+                self.keep_plan(plan, false)
+            }
+            Action::PlanToJoints(joints) => {
+                let joints: [f64; 6] = joints.as_slice().try_into().map_err(|_| {
+                    ActionError::invalid_argument(format!("plan_to_joints(): six joint values, got {}", joints.len()))
+                })?;
+                crate::geometry::check_finite(&joints.map(|v| ("joint value", v)))
+                    .map_err(ActionError::invalid_argument)?;
+                let plan = self.robot.plan_joints("plan_to_joints", joints)?;
+                self.keep_plan(plan, false)
+            }
+            Action::ComputeCartesianPath(waypoints) => self.cartesian_path(waypoints),
+            Action::Execute => self.execute_pending(),
             Action::IsHolding => Ok(Done::value(ActionValue::Flag(self.world.held().is_some()))),
             Action::CloseGripper => {
                 self.require_effector(action, EffectorKind::Gripper)?;
@@ -200,6 +242,88 @@ impl Cell {
             Action::Land => self.land(),
             Action::WaitForSignal => self.wait_for_signal(),
         }
+    }
+
+    /// An arm motion at the primitive level's velocity scaling.
+    fn arm_motion(&mut self, mut plan: Plan) -> Result<Done, ActionError> {
+        plan.duration_s /= self.velocity_scaling;
+        self.execute_plan(plan, &[])
+    }
+
+    /// Checks a primitive-level plan against the scene and keeps it for `execute`;
+    /// returns its duration.
+    fn keep_plan(&mut self, plan: Plan, cartesian: bool) -> Result<Done, ActionError> {
+        policy::check_plan(&self.robot, &plan, &self.world)?;
+        let duration = plan.duration_s / self.velocity_scaling;
+        self.pending = Some(PendingPlan { plan, cartesian });
+        Ok(Done::value(ActionValue::Number(duration)))
+    }
+
+    /// Plans straight segments through `waypoints` as far as they can be followed and
+    /// keeps that part; returns the fraction of the path's length it covers.
+    fn cartesian_path(&mut self, waypoints: &[Pose]) -> Result<Done, ActionError> {
+        if waypoints.is_empty() {
+            return Err(ActionError::invalid_argument("compute_cartesian_path(): no waypoints"));
+        }
+        for (i, waypoint) in waypoints.iter().enumerate() {
+            waypoint
+                .check_finite()
+                .map_err(|problem| ActionError::invalid_argument(format!("waypoint {i}: {problem}")))?;
+        }
+        let start = self.robot.tool_pose().position();
+        let lengths: Vec<f64> = std::iter::once(start)
+            .chain(waypoints.iter().map(Pose::position))
+            .collect::<Vec<_>>()
+            .windows(2)
+            .map(|w| w[0].distance(&w[1]))
+            .collect();
+        let total: f64 = lengths.iter().sum();
+        let mut probe = self.robot.clone();
+        let mut path: Option<Plan> = None;
+        let mut followed = 0.0;
+        for (waypoint, length) in waypoints.iter().zip(&lengths) {
+            let segment = match probe.plan_linear("compute_cartesian_path", waypoint, None) {
+                Ok(segment) if policy::check_plan(&probe, &segment, &self.world).is_ok() => segment,
+                _ => break,
+            };
+            probe.apply(&segment);
+            followed += length;
+            path = Some(match path {
+                None => segment,
+                Some(mut joined) => {
+                    joined.waypoints.extend(segment.waypoints.into_iter().skip(1));
+                    joined.duration_s += segment.duration_s;
+                    joined
+                }
+            });
+        }
+        let fraction = if total > 0.0 {
+            followed / total
+        } else if path.is_some() {
+            1.0
+        } else {
+            0.0
+        };
+        self.pending = path.map(|plan| PendingPlan { plan, cartesian: true });
+        Ok(Done::value(ActionValue::Number(fraction)))
+    }
+
+    /// Runs the kept plan, checked again against the scene as it is now.
+    fn execute_pending(&mut self) -> Result<Done, ActionError> {
+        let Some(PendingPlan { plan, cartesian }) = self.pending.take() else {
+            return Err(ActionError::new(
+                ActionErrorKind::NotSupported,
+                "execute(): nothing is planned; call plan_to_pose, plan_to_joints or compute_cartesian_path first",
+            ));
+        };
+        if plan.waypoints.first() != Some(&self.robot.configuration()) {
+            return Err(ActionError::new(
+                ActionErrorKind::NotSupported,
+                "execute(): the plan no longer starts where the robot is (it moved since it was planned)",
+            ));
+        }
+        let done = self.arm_motion(plan)?;
+        Ok(Done { effect: Some(Effect::Executed { cartesian }), ..done })
     }
 
     /// What the robot draws now while standing or hovering, watts.

@@ -25,6 +25,10 @@ pub enum Effect {
         step: usize,
         placed: Vec<String>,
     },
+    /// A primitive-level plan ran; a Cartesian one kept the tool on straight lines.
+    Executed {
+        cartesian: bool,
+    },
 }
 
 /// One call in the trace.
@@ -61,12 +65,14 @@ impl TraceEntry {
                     | Action::FlyTo(_)
                     | Action::TakeOff
                     | Action::Land
+                    | Action::Execute
             )
     }
 
     /// Whether this motion keeps the tool on a straight line.
     pub fn is_straight(&self) -> bool {
         matches!(self.action, Action::MoveTo(_) | Action::SlideTo(_) | Action::LiftTo(_) | Action::FlyTo(_))
+            || matches!(self.effect, Some(Effect::Executed { cartesian: true }))
     }
 }
 

@@ -38,6 +38,10 @@ pub struct GenerateArgs {
     /// Leave the Chain of Action out of the prompts ("vanilla" ablation).
     #[arg(long)]
     no_coa: bool,
+    /// Add HRCPG's low-level part: the LLM writes move_to, move_joints and go_home on the
+    /// primitive-level (MoveIt-like) API as well.
+    #[arg(long)]
+    low_level: bool,
     /// Feedback rounds after the first program, at most.
     #[arg(long, default_value_t = 5)]
     rounds: u32,
@@ -92,7 +96,7 @@ pub fn run(args: &GenerateArgs) -> ExitCode {
         Err(error) => return bad_input(format!("internal: {error}")),
     };
     let settings = LoopSettings {
-        options: PromptOptions { method: args.method, api: !args.no_api, coa: !args.no_coa },
+        options: PromptOptions { method: args.method, api: !args.no_api, coa: !args.no_coa, low_level: args.low_level },
         rounds: args.rounds,
         optimize: args.optimize,
         interactive: args.interactive,

@@ -38,7 +38,7 @@ impl Setting {
     }
 
     fn options(self, method: Method) -> PromptOptions {
-        PromptOptions { method, api: self != Setting::NoApi, coa: self != Setting::NoCoa }
+        PromptOptions { method, api: self != Setting::NoApi, coa: self != Setting::NoCoa, low_level: false }
     }
 }
 

@@ -3,14 +3,19 @@
 
 use serde::Serialize;
 
-/// The WIT interfaces a program calls, in the order the library lists them.
+/// The WIT interfaces a program calls, in the order the library lists them: the action
+/// level, then the primitive level (`motion`).
 const INTERFACES: &[(&str, &str)] = &[
     ("perception", include_str!("../../../wit/perception.wit")),
     ("arm", include_str!("../../../wit/arm.wit")),
     ("effector", include_str!("../../../wit/effector.wit")),
     ("mobility", include_str!("../../../wit/mobility.wit")),
     ("collaboration", include_str!("../../../wit/collaboration.wit")),
+    ("motion", include_str!("../../../wit/motion.wit")),
 ];
+
+/// The interface of the primitive level.
+pub const PRIMITIVE_INTERFACE: &str = "motion";
 
 /// One robot function as the prompt shows it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -27,6 +32,16 @@ pub struct ApiFunction {
 /// Every robot function of the WIT, with its doc comment.
 pub fn functions() -> Vec<ApiFunction> {
     INTERFACES.iter().flat_map(|(interface, text)| parse(interface, text)).collect()
+}
+
+/// The action-level functions (the paper's API library).
+pub fn action_level() -> Vec<ApiFunction> {
+    functions().into_iter().filter(|f| f.interface != PRIMITIVE_INTERFACE).collect()
+}
+
+/// The primitive-level functions.
+pub fn primitive_level() -> Vec<ApiFunction> {
+    functions().into_iter().filter(|f| f.interface == PRIMITIVE_INTERFACE).collect()
 }
 
 /// The functions declared in one WIT interface file: `name: func(params) -> result;`

@@ -50,6 +50,10 @@ pub struct PromptOptions {
     pub api: bool,
     /// Whether the Chain of Action is (`--no-coa`, "vanilla", drops it).
     pub coa: bool,
+    /// Whether HRCPG's low-level part is added: the LLM writes the action functions on
+    /// the primitive level too.
+    #[serde(default)]
+    pub low_level: bool,
 }
 
 /// One prompt: the system message (role and output format) and the user message.
@@ -98,6 +102,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("cap", include_str!("../../../prompts/cap.j2")),
     ("feedback", include_str!("../../../prompts/feedback.j2")),
     ("performance", include_str!("../../../prompts/performance.j2")),
+    ("low_level", include_str!("../../../prompts/low_level.j2")),
 ];
 
 /// Renders template `name` with `context`.
@@ -139,7 +144,10 @@ fn task_context(task: &Task, options: &PromptOptions) -> serde_json::Value {
             "materials": file.materials.iter().map(|m| json!({"kind": m.kind, "size": m.size, "mass_kg": m.mass_kg, "held_by": m.held_by})).collect::<Vec<_>>(),
             "objects": file.objects.iter().map(|o| o.name.as_str()).collect::<Vec<_>>(),
         },
-        "api": if options.api { json!(api_library::functions()) } else { json!(null) },
+        "api": if options.api { json!(api_library::action_level()) } else { json!(null) },
+        "primitives": api_library::primitive_level(),
+        "effector_functions": api_library::action_level().into_iter().filter(|f| f.interface == "effector" || f.interface == "mobility").collect::<Vec<_>>(),
+        "limits": robot_limits(task),
         "coa": options.coa,
     })
 }
@@ -148,10 +156,52 @@ fn system(context: &serde_json::Value) -> Result<String, PromptError> {
     render("system", context)
 }
 
-/// The first prompt of a task for the chosen method.
+/// The first prompt of a task for the chosen method. With HRCPG's low-level part, the
+/// LLM also writes the action functions on the primitive level.
 pub fn initial(task: &Task, options: &PromptOptions) -> Result<Prompt, PromptError> {
     let context = task_context(task, options);
-    Ok(Prompt { system: system(&context)?, user: render(options.method.template(), &context)? })
+    let mut user = render(options.method.template(), &context)?;
+    if options.low_level {
+        user.push_str("\n\n");
+        user.push_str(&render("low_level", &context)?);
+    }
+    Ok(Prompt { system: system(&context)?, user })
+}
+
+/// HRCPG's low-level part alone: the primitive-level API, the robot's initial state and
+/// limits, and the action functions to implement.
+pub fn low_level(task: &Task, options: &PromptOptions) -> Result<Prompt, PromptError> {
+    let context = task_context(task, options);
+    Ok(Prompt { system: system(&context)?, user: render("low_level", &context)? })
+}
+
+/// The robot's initial state and limits, in words, for the low-level prompt.
+fn robot_limits(task: &Task) -> Vec<String> {
+    let robot = &task.robot;
+    let mut limits = vec![format!("starts at {:?} (its base, metres)", robot.robot.base)];
+    if let Some(arm) = &robot.arm {
+        limits.push(format!("home joints {:?} degrees", arm.home.map(|q| (q.to_degrees() * 10.0).round() / 10.0)));
+        for joint in &arm.joints {
+            limits.push(format!(
+                "{}: {:.0}° to {:.0}°, at most {:.0} °/s",
+                joint.name, joint.min_deg, joint.max_deg, joint.max_speed_deg_s
+            ));
+        }
+        limits.push(format!("straight moves at {} m/s", arm.motion.linear_speed_m_s));
+    }
+    if let Some(base) = &robot.base {
+        limits.push(format!(
+            "base {} m/s ({} of that while holding a piece)",
+            base.max_speed_m_s, base.loaded_speed_factor
+        ));
+    }
+    if let Some(flight) = &robot.flight {
+        limits.push(format!(
+            "flight {} m/s, {} to {} m altitude",
+            flight.max_speed_m_s, flight.min_altitude_m, flight.max_altitude_m
+        ));
+    }
+    limits
 }
 
 /// The feedback prompt after round `round`: the code, each error with its line and
