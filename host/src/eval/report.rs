@@ -39,10 +39,7 @@ pub fn csv(results: &[CellResult]) -> String {
 }
 
 /// Results grouped by a key, in key order.
-fn grouped<'a>(
-    results: &'a [CellResult],
-    key: impl Fn(&CellResult) -> String,
-) -> BTreeMap<String, Vec<&'a CellResult>> {
+fn grouped(results: &[CellResult], key: impl Fn(&CellResult) -> String) -> BTreeMap<String, Vec<&CellResult>> {
     let mut groups: BTreeMap<String, Vec<&CellResult>> = BTreeMap::new();
     for r in results {
         groups.entry(key(r)).or_default().push(r);
