@@ -371,3 +371,27 @@ fn a_server_that_is_not_there_is_unreachable() {
     assert_eq!(result.status.code(), Some(1), "{}", text(&result));
     assert!(text(&result).contains("(unreachable)") && text(&result).contains("cannot reach"), "{}", text(&result));
 }
+
+#[test]
+fn interactive_shows_the_round_s_report_and_the_user_can_accept_the_program() {
+    let dir = scratch("accept");
+    let server = ScriptedServer::start(vec![Answer::ok(openai_reply(&with_program(&wrong_parameter())))]);
+    let mut command = generate(&dir, "openai", &server, &["--interactive"]);
+    command
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    let mut child = command.spawn().unwrap();
+    {
+        use std::io::Write;
+        child.stdin.take().unwrap().write_all(b"a\n").unwrap();
+    }
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+    let shown = text(&result);
+    assert!(shown.contains("round 0: 5/6 conditions met, 1 errors"), "{shown}");
+    assert!(shown.contains("[wrong_parameter] (line 16)") && shown.contains("unmet safe-distance"), "{shown}");
+    assert!(shown.contains("accepted by the user with conditions unmet"), "{shown}");
+    assert_eq!(server.requests().len(), 1);
+    assert_eq!(std::fs::read_to_string(dir.join("out/final.py")).unwrap(), wrong_parameter());
+}

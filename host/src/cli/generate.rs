@@ -107,7 +107,11 @@ pub fn run(args: &GenerateArgs) -> ExitCode {
     let outcome = FeedbackLoop::new(&task, &client, &sandbox, settings).run();
     match outcome {
         Ok(outcome) => {
-            let verdict = if outcome.met { "every condition met" } else { "not met" };
+            let verdict = match (outcome.met, outcome.accepted) {
+                (true, _) => "every condition met",
+                (false, true) => "accepted by the user with conditions unmet",
+                (false, false) => "not met",
+            };
             println!("{}: {verdict} after round {}", task.file.id, outcome.rounds);
             if let Some(round) = outcome.final_round {
                 println!("program: {} (round {round})", args.out.join("final.py").display());
@@ -117,7 +121,7 @@ pub fn run(args: &GenerateArgs) -> ExitCode {
             {
                 println!("working time: {before:.1} s before the performance round, {after:.1} s after");
             }
-            if outcome.met { ExitCode::SUCCESS } else { ExitCode::from(EXIT_FAILED) }
+            if outcome.met || outcome.accepted { ExitCode::SUCCESS } else { ExitCode::from(EXIT_FAILED) }
         }
         Err(error @ LoopError::Llm { .. }) => {
             eprintln!("error: {error}");

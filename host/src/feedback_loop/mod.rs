@@ -54,6 +54,8 @@ pub enum LoopError {
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoopOutcome {
     pub met: bool,
+    /// The user accepted a program that does not meet every condition (`--interactive`).
+    pub accepted: bool,
     /// The last round that ran.
     pub rounds: u32,
     /// The round whose program is the result (`final.py`), if any produced one.
@@ -103,6 +105,7 @@ impl<'a> FeedbackLoop<'a> {
         }
         let mut guidance: Option<String> = None;
         let (mut best, mut first_met_time) = (None::<(u32, f64)>, None::<f64>);
+        let mut accepted = None;
         loop {
             let round = state.next_round;
             let (kind, prompt) = match &state.last {
@@ -124,8 +127,14 @@ impl<'a> FeedbackLoop<'a> {
                 break;
             }
             if self.settings.interactive {
-                match ask_user(round, met)? {
+                let findings = state.last.as_ref().map(|(_, findings)| findings);
+                match ask_user(round, findings)? {
                     UserChoice::Stop => break,
+                    UserChoice::Accept => {
+                        self.transcript.append(&Event::Accepted { round })?;
+                        accepted = Some(round);
+                        break;
+                    }
                     UserChoice::Continue(text) => {
                         if let Some(text) = &text {
                             self.transcript.append(&Event::Guidance { round: round + 1, text: text.clone() })?;
@@ -148,7 +157,7 @@ impl<'a> FeedbackLoop<'a> {
             }
         }
         let met = best.is_some();
-        let final_round = best.map(|(round, _)| round);
+        let final_round = best.map(|(round, _)| round).or(accepted);
         if let Some(round) = final_round {
             let from = self.round_dir(round).join("program.py");
             let to = self.settings.out_dir.join("final.py");
@@ -157,6 +166,7 @@ impl<'a> FeedbackLoop<'a> {
         self.transcript.append(&Event::End { met, rounds, final_round })?;
         Ok(LoopOutcome {
             met,
+            accepted: accepted.is_some(),
             rounds,
             final_round,
             working_time_before_s: first_met_time,
@@ -195,6 +205,7 @@ impl<'a> FeedbackLoop<'a> {
                 last: None,
                 finished: Some(LoopOutcome {
                     met: *met,
+                    accepted: events.iter().any(|e| matches!(e, Event::Accepted { .. })),
                     rounds: *rounds,
                     final_round: *final_round,
                     working_time_before_s: None,
@@ -343,16 +354,30 @@ fn no_code_report(task: &Task) -> Value {
 
 enum UserChoice {
     Stop,
+    Accept,
     Continue(Option<String>),
 }
 
-/// Asks the person on the loop what to do after a round: Enter goes on, `s` (or `a` to
-/// accept the program as it is) stops, any other text is guidance for the next prompt.
-fn ask_user(round: u32, met: bool) -> Result<UserChoice, LoopError> {
-    eprintln!(
-        "round {round}: {}. Enter: next round; a: accept; s: stop; or type guidance for the LLM:",
-        if met { "every condition met" } else { "not met yet" }
-    );
+/// Shows the person on the loop the round's report and asks what to do: Enter goes on,
+/// `a` accepts the program as it is, `s` stops, any other text is guidance for the next
+/// prompt.
+fn ask_user(round: u32, findings: Option<&Findings>) -> Result<UserChoice, LoopError> {
+    if let Some(findings) = findings {
+        let met = findings.conditions.iter().filter(|c| c.met).count();
+        eprintln!(
+            "round {round}: {met}/{} conditions met, {} errors",
+            findings.conditions.len(),
+            findings.errors.len()
+        );
+        for error in &findings.errors {
+            let line = error.line.map_or(String::new(), |line| format!(" (line {line})"));
+            eprintln!("  [{}]{line} {}", error.category, error.message);
+        }
+        for condition in findings.conditions.iter().filter(|c| !c.met) {
+            eprintln!("  unmet {}: {}", condition.id, condition.detail);
+        }
+    }
+    eprintln!("Enter: next round; a: accept this program; s: stop; or type guidance for the LLM:");
     let mut line = String::new();
     std::io::stdin()
         .lock()
@@ -360,7 +385,8 @@ fn ask_user(round: u32, met: bool) -> Result<UserChoice, LoopError> {
         .map_err(|source| LoopError::Io { path: PathBuf::from("<stdin>"), source })?;
     Ok(match line.trim() {
         "" => UserChoice::Continue(None),
-        "a" | "s" | "accept" | "stop" => UserChoice::Stop,
+        "a" | "accept" => UserChoice::Accept,
+        "s" | "stop" => UserChoice::Stop,
         text => UserChoice::Continue(Some(text.to_owned())),
     })
 }

@@ -26,6 +26,7 @@ pub enum Event {
     Outcome { round: u32, has_code: bool, met: bool, condition_recall: f64, working_time_s: f64 },
     LlmError { round: u32, category: String, message: String },
     Guidance { round: u32, text: String },
+    Accepted { round: u32 },
     End { met: bool, rounds: u32, final_round: Option<u32> },
 }
 
