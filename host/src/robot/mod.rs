@@ -17,7 +17,7 @@ pub use arm::{Arm, JointLimits, LinkSection, MotionSection};
 pub use description::{EffectorKind, EnergySection, RobotDescription, RobotSection, RobotType, ToolSection};
 
 use crate::action::{ActionError, ActionErrorKind};
-use crate::geometry::{Pose, Position, Quat, Transform, Vec3};
+use crate::geometry::{Pose, Quat, Transform, Vec3};
 use kinematics::{ArmFrames, Joints};
 use motion::trapezoid_duration;
 
@@ -420,11 +420,6 @@ impl Robot {
             }
             None => self.joints_for(target).map(|_| ()),
         }
-    }
-
-    /// The tool centre's position now.
-    pub fn tool_position(&self) -> Position {
-        Position::from_vec(self.tool_transform().translation)
     }
 }
 
