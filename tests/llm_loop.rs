@@ -25,10 +25,17 @@ fn scratch(name: &str) -> PathBuf {
 
 /// `mortar generate` on task 1 against `server`, with its output and LLM cache in `dir`.
 fn generate(dir: &Path, provider: &str, server: &ScriptedServer, extra: &[&str]) -> Command {
+    mortar(dir, &["generate", TASK], provider, server, extra)
+}
+
+/// A `mortar` command (`generate` or `eval`, with its own leading arguments) against
+/// `server`, with its output and LLM cache in `dir`.
+fn mortar(dir: &Path, command_args: &[&str], provider: &str, server: &ScriptedServer, extra: &[&str]) -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_mortar"));
     command
         .current_dir(common::root())
-        .args(["generate", TASK, "--provider", provider, "--model", "test-model", "--base-url", &server.url])
+        .args(command_args)
+        .args(["--provider", provider, "--model", "test-model", "--base-url", &server.url])
         .arg("--out")
         .arg(dir.join("out"))
         .arg("--llm-cache")
@@ -266,22 +273,9 @@ fn eval_over_two_tasks_and_two_methods_writes_tables_and_charts_and_reruns_witho
         ("brick_3 from storage".into(), program("tasks/00-pick-and-place.toml")),
         ("brick_12, each".into(), Answer::ok(openai_reply(&with_program(&wrong_parameter())))),
     ])]);
-    let eval = || {
-        let mut command = Command::new(env!("CARGO_BIN_EXE_mortar"));
-        command
-            .args(["eval", "--methods", "hrcpg,flat", "--settings", "full", "--samples", "1"])
-            .args(["--provider", "openai", "--model", "test-model", "--base-url", &server.url])
-            .arg("--tasks")
-            .arg(&tasks)
-            .arg("--out")
-            .arg(dir.join("out"))
-            .arg("--llm-cache")
-            .arg(dir.join("llm-cache"))
-            .arg("--cache-dir")
-            .arg(common::cache_dir())
-            .env("OPENAI_API_KEY", "test-key");
-        output(command)
-    };
+    let tasks = tasks.to_string_lossy().into_owned();
+    let eval_args = ["eval", "--methods", "hrcpg,flat", "--settings", "full", "--samples", "1", "--tasks", &tasks];
+    let eval = || output(mortar(&dir, &eval_args, "openai", &server, &[]));
     let first = eval();
     assert_eq!(first.status.code(), Some(0), "{}", text(&first));
     assert!(text(&first).contains("4 cells, 4 solved"), "{}", text(&first));

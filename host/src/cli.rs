@@ -4,6 +4,7 @@
 mod bench;
 mod eval;
 mod generate;
+mod provider;
 mod summary;
 mod tasks;
 

@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 
 use clap::Args;
 
+use super::provider::ProviderArgs;
+use super::tasks::task_files;
 use super::{SandboxArgs, bad_input};
 use crate::eval::{EvalPlan, Setting};
-use crate::llm::{ProviderConfig, ProviderKind};
 use crate::prompt::Method;
 use crate::sandbox::Sandbox;
 use crate::task::Task;
@@ -30,23 +30,8 @@ pub struct EvalArgs {
     /// Feedback rounds after the first program, at most.
     #[arg(long, default_value_t = 5)]
     rounds: u32,
-    #[arg(long)]
-    provider: ProviderKind,
-    #[arg(long)]
-    model: String,
-    #[arg(long)]
-    base_url: Option<String>,
-    #[arg(long)]
-    api_key: Option<String>,
-    /// Seconds to wait for each LLM answer.
-    #[arg(long, default_value_t = 120)]
-    timeout_s: u64,
-    /// Retries after a 429 or 5xx answer.
-    #[arg(long, default_value_t = 3)]
-    retries: u32,
-    /// Folder of cached LLM requests and replies [default: the component cache's `llm` folder].
-    #[arg(long)]
-    llm_cache: Option<PathBuf>,
+    #[command(flatten)]
+    provider: ProviderArgs,
     /// The output folder: a folder per cell, results.csv, results.json, report.md, charts/.
     #[arg(long)]
     out: PathBuf,
@@ -55,16 +40,10 @@ pub struct EvalArgs {
 }
 
 pub fn run(args: &EvalArgs) -> ExitCode {
-    let entries = match std::fs::read_dir(&args.tasks) {
-        Ok(entries) => entries,
-        Err(error) => return bad_input(format!("{}: cannot read the folder: {error}", args.tasks.display())),
+    let paths = match task_files(&args.tasks) {
+        Ok(paths) => paths,
+        Err(code) => return code,
     };
-    let mut paths: Vec<PathBuf> = entries
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    paths.sort();
     let mut tasks = Vec::with_capacity(paths.len());
     for path in &paths {
         match Task::load(path) {
@@ -72,14 +51,10 @@ pub fn run(args: &EvalArgs) -> ExitCode {
             Err(error) => return bad_input(error),
         }
     }
-    let mut provider =
-        match ProviderConfig::new(args.provider, &args.model, args.api_key.clone(), args.base_url.clone()) {
-            Ok(provider) => provider,
-            Err(error) => return bad_input(error),
-        };
-    provider.timeout = Duration::from_secs(args.timeout_s.max(1));
-    provider.retries = args.retries;
-    provider.cache_dir = args.llm_cache.clone().or_else(|| args.sandbox.cache_dir().map(|dir| dir.join("llm")));
+    let provider = match args.provider.config(&args.sandbox) {
+        Ok(provider) => provider,
+        Err(error) => return bad_input(error),
+    };
     let sandbox = match Sandbox::new(args.sandbox.cache_dir()) {
         Ok(sandbox) => sandbox,
         Err(error) => return bad_input(format!("internal: {error}")),

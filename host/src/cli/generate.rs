@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 
 use clap::Args;
 
+use super::provider::ProviderArgs;
 use super::{EXIT_FAILED, SandboxArgs, bad_input};
 use crate::feedback_loop::{FeedbackLoop, LoopError, LoopSettings};
-use crate::llm::{Client, ProviderConfig, ProviderKind};
+use crate::llm::Client;
 use crate::prompt::{Method, PromptOptions};
 use crate::sandbox::Sandbox;
 use crate::task::Task;
@@ -17,18 +17,8 @@ use crate::task::Task;
 pub struct GenerateArgs {
     /// The task file (tasks/*.toml).
     task: PathBuf,
-    /// The provider's protocol.
-    #[arg(long)]
-    provider: ProviderKind,
-    /// The model name the provider knows.
-    #[arg(long)]
-    model: String,
-    /// The provider's base URL [default: $OPENAI_BASE_URL or $ANTHROPIC_BASE_URL, else the provider's own].
-    #[arg(long)]
-    base_url: Option<String>,
-    /// The API key [default: $OPENAI_API_KEY or $ANTHROPIC_API_KEY].
-    #[arg(long)]
-    api_key: Option<String>,
+    #[command(flatten)]
+    provider: ProviderArgs,
     /// How the first prompt is built.
     #[arg(long, value_enum, default_value_t = Method::Hrcpg)]
     method: Method,
@@ -57,18 +47,6 @@ pub struct GenerateArgs {
     /// Go on from the transcript in the output folder.
     #[arg(long)]
     resume: bool,
-    /// Seconds to wait for each LLM answer.
-    #[arg(long, default_value_t = 120)]
-    timeout_s: u64,
-    /// Retries after a 429 or 5xx answer.
-    #[arg(long, default_value_t = 3)]
-    retries: u32,
-    /// Seconds before the first retry (doubling after each).
-    #[arg(long, default_value_t = 1.0)]
-    backoff_s: f64,
-    /// Folder of cached LLM requests and replies [default: the component cache's `llm` folder].
-    #[arg(long)]
-    llm_cache: Option<PathBuf>,
     #[command(flatten)]
     sandbox: SandboxArgs,
 }
@@ -78,15 +56,10 @@ pub fn run(args: &GenerateArgs) -> ExitCode {
         Ok(task) => task,
         Err(error) => return bad_input(error),
     };
-    let mut config = match ProviderConfig::new(args.provider, &args.model, args.api_key.clone(), args.base_url.clone())
-    {
+    let config = match args.provider.config(&args.sandbox) {
         Ok(config) => config,
         Err(error) => return bad_input(error),
     };
-    config.timeout = Duration::from_secs(args.timeout_s.max(1));
-    config.retries = args.retries;
-    config.backoff = Duration::from_secs_f64(args.backoff_s.clamp(0.0, 60.0));
-    config.cache_dir = args.llm_cache.clone().or_else(|| args.sandbox.cache_dir().map(|dir| dir.join("llm")));
     let client = match Client::new(config) {
         Ok(client) => client,
         Err(error) => return bad_input(error),

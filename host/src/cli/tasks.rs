@@ -62,7 +62,7 @@ pub fn list(args: &TasksArgs) -> ExitCode {
 }
 
 /// The `*.toml` files of a folder, in name order.
-fn task_files(dir: &Path) -> Result<Vec<PathBuf>, ExitCode> {
+pub(super) fn task_files(dir: &Path) -> Result<Vec<PathBuf>, ExitCode> {
     let entries = std::fs::read_dir(dir)
         .map_err(|error| bad_input(format!("{}: cannot read the folder: {error}", dir.display())))?;
     let mut paths: Vec<PathBuf> = entries

@@ -86,6 +86,10 @@ pub enum Solver {
         /// An upper bound of the distance from joint 2's axis to the flange, metres:
         /// a target beyond it is out of reach without iterating.
         reach_m: f64,
+        /// Joint 2's origin at home: it turns on a circle of this radius and height about
+        /// joint 1's axis (found once here, not on every solve).
+        shoulder_radius_m: f64,
+        shoulder_height_m: f64,
     },
 }
 
@@ -117,7 +121,15 @@ impl Arm {
                 check_opw_matches_the_chain(&opw, &chain).map_err(invalid)?;
                 Solver::ClosedForm(opw)
             }
-            None => Solver::Numeric { reach_m: reach_bound(&chain) },
+            None => {
+                let home = file.home_joints_deg.map(f64::to_radians);
+                let shoulder = chain.frames(&home).0.get(1).map_or(Vec3::ZERO, |(origin, _)| *origin);
+                Solver::Numeric {
+                    reach_m: reach_bound(&chain),
+                    shoulder_radius_m: shoulder.x.hypot(shoulder.y),
+                    shoulder_height_m: shoulder.z,
+                }
+            }
         };
         let arm = Arm {
             chain,
@@ -177,11 +189,9 @@ impl Arm {
             Solver::ClosedForm(opw) => {
                 opw.inverse(flange, near).iter().map(|q| unwrap_near(q, near)).collect::<Vec<Joints>>()
             }
-            Solver::Numeric { reach_m } => {
-                // Joint 2's origin turns on a circle about joint 1's axis.
-                let shoulder = self.chain.frames(&self.home).0.get(1).map_or(Vec3::ZERO, |(origin, _)| *origin);
+            Solver::Numeric { reach_m, shoulder_radius_m, shoulder_height_m } => {
                 let t = flange.translation;
-                let from_circle = (t.x.hypot(t.y) - shoulder.x.hypot(shoulder.y)).hypot(t.z - shoulder.z);
+                let from_circle = (t.x.hypot(t.y) - shoulder_radius_m).hypot(t.z - shoulder_height_m);
                 if from_circle > *reach_m {
                     Vec::new()
                 } else {
