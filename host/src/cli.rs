@@ -13,8 +13,9 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::run::{self, Program};
-use crate::sandbox::{Limits, Sandbox};
+use crate::run::{self, Program, RunError, RunSetup};
+use crate::rust_build::RustBuilder;
+use crate::sandbox::{Limits, Sandbox, SandboxError, SkillComponent};
 use crate::task::Task;
 
 /// Exit code for a run whose program or task failed.
@@ -51,9 +52,13 @@ enum Command {
 struct RunArgs {
     /// The task file (tasks/*.toml).
     task: PathBuf,
-    /// The program to run (.py); the task's reference program if omitted.
+    /// The program to run: Python (.py), Rust (.rs, built in the guest template) or a
+    /// component (.wasm); the task's reference program if omitted.
     #[arg(long)]
     program: Option<PathBuf>,
+    /// A skill component (.wasm) whose functions the program may call; repeatable.
+    #[arg(long = "skill", value_name = "SKILL.wasm")]
+    skills: Vec<PathBuf>,
     /// Write the full JSON report to this file (atomically).
     #[arg(long)]
     report: Option<PathBuf>,
@@ -124,9 +129,15 @@ fn run_command(args: &RunArgs) -> ExitCode {
         Ok(sandbox) => sandbox,
         Err(error) => return bad_input(format!("internal: {error}")),
     };
-    let run = match run::run(&sandbox, task, program, args.sandbox.limits()) {
+    let skills = match load_skills(&sandbox, &args.skills) {
+        Ok(skills) => skills,
+        Err(message) => return bad_input(message),
+    };
+    let rust = RustBuilder::new(sandbox.rust_dir());
+    let setup = RunSetup { sandbox: &sandbox, skills: &skills, rust: &rust, limits: args.sandbox.limits() };
+    let run = match run::run_with(&setup, task, program) {
         Ok(run) => run,
-        Err(error) => return bad_input(format!("internal: {error}")),
+        Err(error) => return bad_input(run_error_message(&program_path, &error)),
     };
     let report = run.report();
     let json = match serde_json::to_string_pretty(&report) {
@@ -144,4 +155,31 @@ fn run_command(args: &RunArgs) -> ExitCode {
         print!("{}", summary::render(&report, args.report.as_deref()));
     }
     if report.task_met() { ExitCode::SUCCESS } else { ExitCode::from(EXIT_FAILED) }
+}
+
+/// Reads, compiles and checks the skill components named on the command line.
+pub(crate) fn load_skills(sandbox: &Sandbox, paths: &[PathBuf]) -> Result<Vec<SkillComponent>, String> {
+    paths
+        .iter()
+        .map(|path| {
+            let name = SkillComponent::name_for(path)?;
+            let wasm = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+            sandbox.load_skill(&name, &wasm).map_err(|e| format!("{}: {e}", path.display()))
+        })
+        .collect()
+}
+
+/// A run that could not happen, naming the file at fault: the program's component or
+/// build, a skill, or (for anything else) the sandbox itself.
+fn run_error_message(program: &std::path::Path, error: &RunError) -> String {
+    match error {
+        RunError::Sandbox(SandboxError::Skill { .. }) | RunError::Build { .. } => error.to_string(),
+        RunError::Sandbox(
+            SandboxError::Compile { .. }
+            | SandboxError::RefusedImports { .. }
+            | SandboxError::NotAProgram { .. }
+            | SandboxError::Link { .. },
+        ) => format!("{}: {error}", program.display()),
+        RunError::Sandbox(_) => format!("internal: {error}"),
+    }
 }

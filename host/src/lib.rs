@@ -21,6 +21,7 @@ pub mod policy;
 pub mod prompt;
 pub mod robot;
 pub mod run;
+pub mod rust_build;
 pub mod sandbox;
 pub mod sim;
 pub mod task;

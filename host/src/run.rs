@@ -3,19 +3,32 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::api::ApiHost;
+use crate::api::Session;
 use crate::cell::Cell;
 use crate::load::{self, LoadError};
 use crate::metrics::{Report, RunFacts, Timing, Usage, build_report};
-use crate::sandbox::{Limits, RunOutcome, Sandbox, SandboxError};
+use crate::rust_build::{BuildError, RustBuilder};
+use crate::sandbox::{
+    CacheSource, Ended, Guest, Limits, RunOutcome, Sandbox, SandboxError, SandboxTiming, SkillComponent,
+};
 use crate::task::Task;
+
+/// What a program is written in, with its code.
+#[derive(Clone, Debug)]
+pub enum Code {
+    Python(String),
+    /// The body of the guest template's `src/program.rs`, built before it runs.
+    Rust(String),
+    /// A component of the `program` world, from any language.
+    Component(Vec<u8>),
+}
 
 /// A program to run.
 #[derive(Clone, Debug)]
 pub struct Program {
     /// The path as given; named in the report and in tracebacks.
     pub path: PathBuf,
-    pub source: String,
+    pub code: Code,
 }
 
 /// Why a program file cannot be run.
@@ -23,25 +36,41 @@ pub struct Program {
 pub enum ProgramError {
     #[error(transparent)]
     Load(#[from] LoadError),
-    #[error("{}: mortar runs Python programs (.py); got {kind}", path.display())]
+    #[error("{}: mortar runs Python (.py), Rust (.rs) and component (.wasm) programs; got {kind}", path.display())]
     UnsupportedKind { path: PathBuf, kind: String },
 }
 
 impl Program {
-    /// Reads a Python program.
+    /// A Python program from its source.
+    pub fn python(path: impl Into<PathBuf>, source: impl Into<String>) -> Self {
+        Self { path: path.into(), code: Code::Python(source.into()) }
+    }
+
+    /// Reads a program; its extension says what it is.
     pub fn load(path: &Path) -> Result<Self, ProgramError> {
         let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if extension != "py" {
-            return Err(ProgramError::UnsupportedKind {
-                path: path.to_path_buf(),
-                kind: if extension.is_empty() { "a file without extension".into() } else { format!(".{extension}") },
-            });
-        }
-        Ok(Self { path: path.to_path_buf(), source: load::text_file(path)? })
+        let code = match extension {
+            "py" => Code::Python(load::text_file(path)?),
+            "rs" => Code::Rust(load::text_file(path)?),
+            "wasm" => Code::Component(
+                std::fs::read(path).map_err(|source| LoadError::Read { path: path.to_path_buf(), source })?,
+            ),
+            _ => {
+                return Err(ProgramError::UnsupportedKind {
+                    path: path.to_path_buf(),
+                    kind: if extension.is_empty() {
+                        "a file without extension".into()
+                    } else {
+                        format!(".{extension}")
+                    },
+                });
+            }
+        };
+        Ok(Self { path: path.to_path_buf(), code })
     }
 
     fn filename(&self) -> String {
-        self.path.file_name().map_or_else(|| "program.py".to_owned(), |n| n.to_string_lossy().into_owned())
+        self.path.file_name().map_or_else(|| "program".to_owned(), |n| n.to_string_lossy().into_owned())
     }
 }
 
@@ -57,30 +86,82 @@ pub struct Run {
 
 impl Run {
     pub fn report(&self) -> Report<'_> {
-        let api = &self.outcome.api;
+        let session = &self.outcome.session;
         build_report(RunFacts {
             task: &self.task,
             program: self.program.filename(),
-            cell: &api.cell,
+            cell: &session.cell,
             ended: &self.outcome.ended,
             usage: Usage {
                 fuel_consumed: self.outcome.fuel_consumed,
-                host_calls: api.host_calls(),
+                host_calls: session.host_calls(),
                 limits: &self.limits,
-                output: &api.output.text,
-                output_dropped_bytes: api.output.dropped_bytes,
+                output: &session.output.text,
+                output_dropped_bytes: session.output.dropped_bytes,
             },
             timing: Timing { sandbox: self.outcome.timing.clone(), total_ms: self.total_ms },
         })
     }
 }
 
-/// Runs `program` on `task` in `sandbox`.
-pub fn run(sandbox: &Sandbox, task: Task, program: Program, limits: Limits) -> Result<Run, SandboxError> {
+/// What a run uses besides the task and the program.
+pub struct RunSetup<'a> {
+    pub sandbox: &'a Sandbox,
+    pub skills: &'a [SkillComponent],
+    pub rust: &'a RustBuilder,
+    pub limits: Limits,
+}
+
+/// Why a run could not happen at all (as opposed to a program that failed).
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Sandbox(#[from] SandboxError),
+    #[error("{}: {message}", path.display())]
+    Build { path: PathBuf, message: String },
+}
+
+/// Runs `program` on `task` in `sandbox`, without skills.
+pub fn run(sandbox: &Sandbox, task: Task, program: Program, limits: Limits) -> Result<Run, RunError> {
+    let rust = RustBuilder::new(sandbox.rust_dir());
+    run_with(&RunSetup { sandbox, skills: &[], rust: &rust, limits }, task, program)
+}
+
+/// Runs `program` on `task` as `setup` says. A Rust program that does not build ends
+/// as a `syntax` failure in the report, with nothing run.
+pub fn run_with(setup: &RunSetup<'_>, task: Task, program: Program) -> Result<Run, RunError> {
     let started = Instant::now();
-    let api = ApiHost::new(Cell::new(&task), limits.max_host_calls, limits.max_output_bytes);
-    let mut outcome = sandbox.run_python(&program.source, &program.filename(), api, &limits)?;
-    outcome.api.cell.finish();
+    let session = Session::new(Cell::new(&task), setup.limits.max_host_calls, setup.limits.max_output_bytes);
+    let filename = program.filename();
+    let outcome = match &program.code {
+        Code::Python(source) => {
+            let guest = Guest::Python { source, filename: &filename };
+            setup.sandbox.run(guest, session, setup.skills, &setup.limits)?
+        }
+        Code::Rust(source) => match setup.rust.build(source) {
+            Ok(built) => run_component(setup, &filename, &built.wasm, session)?,
+            Err(BuildError::Program(failure)) => not_built(session, failure),
+            Err(BuildError::Setup(message)) => return Err(RunError::Build { path: program.path.clone(), message }),
+        },
+        Code::Component(wasm) => run_component(setup, &filename, wasm, session)?,
+    };
+    let mut outcome = outcome;
+    outcome.session.cell.finish();
     let total_ms = started.elapsed().as_secs_f64() * 1000.0;
-    Ok(Run { task, program, limits, outcome, total_ms })
+    Ok(Run { task, program, limits: setup.limits.clone(), outcome, total_ms })
+}
+
+fn run_component(setup: &RunSetup<'_>, filename: &str, wasm: &[u8], session: Session) -> Result<RunOutcome, RunError> {
+    let component = setup.sandbox.load_program(filename, wasm)?;
+    Ok(setup.sandbox.run(Guest::Component(&component), session, setup.skills, &setup.limits)?)
+}
+
+/// The outcome of a program that did not build: it ended before it started.
+fn not_built(session: Session, failure: crate::sandbox::ScriptFailure) -> RunOutcome {
+    RunOutcome {
+        ended: Ended::ScriptFailed(failure),
+        fuel_consumed: 0,
+        session,
+        timing: SandboxTiming { component_source: CacheSource::Memory, load_ms: 0.0, instantiate_ms: 0.0, run_ms: 0.0 },
+    }
 }

@@ -40,7 +40,7 @@ pub fn sandbox() -> &'static Sandbox {
 
 /// Runs `source` on the smoke task with `limits`.
 pub fn run_with(source: &str, limits: Limits) -> Run {
-    let program = Program { path: PathBuf::from("program.py"), source: source.to_owned() };
+    let program = Program::python("program.py", source);
     run::run(sandbox(), smoke_task(), program, limits).expect("the sandbox runs the program")
 }
 
@@ -83,7 +83,7 @@ pub fn without_timing(mut report: Value) -> Value {
 /// Runs `source` on the task file `task` (relative to the repository) and returns the report.
 pub fn report_for(task: &str, source: &str) -> Value {
     let task = Task::load(&root().join(task)).expect("the task loads");
-    let program = Program { path: PathBuf::from("program.py"), source: source.to_owned() };
+    let program = Program::python("program.py", source);
     report_json(&run::run(sandbox(), task, program, Limits::default()).expect("the sandbox runs the program"))
 }
 

@@ -86,7 +86,8 @@ pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObjec
             Some(format!("name '{name}' is not defined")),
         )));
     };
-    let values = bind(function, args, kwargs).map_err(CallError::Python)?;
+    let params: Vec<&str> = function.params.iter().map(|(param, _)| *param).collect();
+    let values = bind(function.name, &params, args, kwargs).map_err(CallError::Python)?;
     let mut converted = Vec::with_capacity(values.len());
     for ((param, kind), value) in function.params.iter().zip(&values) {
         let what = format!("argument '{param}'");
@@ -105,18 +106,19 @@ pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObjec
     dispatch(name, &converted).map_err(CallError::Action)
 }
 
-/// Matches positional and keyword arguments to parameters, as Python would.
-fn bind(
-    function: &Function,
+/// Matches positional and keyword arguments to the parameters of `function`, as Python would.
+pub fn bind(
+    function: &str,
+    params: &[&str],
     args: &[MontyObject],
     kwargs: &[(MontyObject, MontyObject)],
 ) -> Result<Vec<MontyObject>, MontyException> {
-    let arity = function.params.len();
+    let arity = params.len();
     let type_error = |message: String| MontyException::new(ExcType::TypeError, Some(message));
     if args.len() > arity {
         return Err(type_error(format!(
             "{}() takes {arity} positional argument{} but {} were given",
-            function.name,
+            function,
             if arity == 1 { "" } else { "s" },
             args.len()
         )));
@@ -125,21 +127,21 @@ fn bind(
     slots.resize(arity, None);
     for (key, value) in kwargs {
         let MontyObject::String(key) = key else {
-            return Err(type_error(format!("{}() keywords must be strings", function.name)));
+            return Err(type_error(format!("{function}() keywords must be strings")));
         };
-        let Some(index) = function.params.iter().position(|(param, _)| param == key) else {
-            return Err(type_error(format!("{}() got an unexpected keyword argument '{key}'", function.name)));
+        let Some(index) = params.iter().position(|param| param == key) else {
+            return Err(type_error(format!("{function}() got an unexpected keyword argument '{key}'")));
         };
         if slots[index].is_some() {
-            return Err(type_error(format!("{}() got multiple values for argument '{key}'", function.name)));
+            return Err(type_error(format!("{function}() got multiple values for argument '{key}'")));
         }
         slots[index] = Some(value.clone());
     }
     slots
         .into_iter()
-        .zip(function.params)
-        .map(|(slot, (param, _))| {
-            slot.ok_or_else(|| type_error(format!("{}() missing required argument: '{param}'", function.name)))
+        .zip(params)
+        .map(|(slot, param)| {
+            slot.ok_or_else(|| type_error(format!("{function}() missing required argument: '{param}'")))
         })
         .collect()
 }

@@ -12,6 +12,7 @@ mod failure;
 mod lines;
 mod printer;
 mod runner;
+mod skill_call;
 
 wit_bindgen::generate!({
     world: "python-interpreter",

@@ -11,14 +11,13 @@ use ruff_python_ast::visitor::{Visitor, walk_expr, walk_stmt};
 use ruff_python_ast::{ExceptHandler, Expr, ExprContext, Parameter, Stmt};
 use ruff_text_size::{Ranged, TextSize};
 
-use crate::api;
-
 /// The keyword argument that carries a call's line.
 pub const MARKER: &str = "__mortar_line__";
 
-/// The script with every robot call marked with its line; unchanged if it does not parse
-/// (the interpreter then reports the syntax error on the original).
-pub fn instrument(source: &str) -> String {
+/// The script with every call of a host function (`is_host_function`: robot and skill
+/// functions) marked with its line; unchanged if it does not parse (the interpreter
+/// then reports the syntax error on the original).
+pub fn instrument(source: &str, is_host_function: impl Fn(&str) -> bool) -> String {
     let Ok(parsed) = ruff_python_parser::parse_module(source) else {
         return source.to_owned();
     };
@@ -29,7 +28,7 @@ pub fn instrument(source: &str) -> String {
     let mut calls: Vec<(usize, usize, bool)> = finder
         .calls
         .into_iter()
-        .filter(|call| api::is_robot_function(&call.name) && !finder.bound.contains(&call.name))
+        .filter(|call| is_host_function(&call.name) && !finder.bound.contains(&call.name))
         .map(|call| (call.name_start, call.insert_at, call.has_arguments))
         .collect();
     // Insert from the end so that earlier offsets stay valid.

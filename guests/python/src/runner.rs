@@ -14,6 +14,7 @@ use crate::mortar::robot::console;
 use crate::mortar::robot::script::{Failure, ScriptLimits};
 use crate::mortar::robot::types::ActionError;
 use crate::printer::HostPrinter;
+use crate::skill_call::Skills;
 
 /// The last action error handed to the script as an exception, to recognise it if it
 /// escapes uncaught.
@@ -44,7 +45,10 @@ fn drive(
     printer: &mut HostPrinter,
     last_refusal: &mut Option<LastRefusal>,
 ) -> Result<(), MontyException> {
-    let runner = MontyRun::new(lines::instrument(&source), filename, Vec::new(), CompileOptions::default())?;
+    let skills = Skills::load();
+    let is_host_function = |name: &str| api::is_robot_function(name) || skills.offers(name);
+    let runner =
+        MontyRun::new(lines::instrument(&source, is_host_function), filename, Vec::new(), CompileOptions::default())?;
     let limits = ResourceLimits {
         // Without monty's allocator this bounds up-front allocations (`[0] * 10**9`);
         // the host's memory limit bounds everything.
@@ -59,7 +63,7 @@ fn drive(
         progress = match progress {
             RunProgress::Complete(_) => return Ok(()),
             RunProgress::NameLookup(lookup) => {
-                let answer = if api::is_robot_function(&lookup.name) {
+                let answer = if is_host_function(&lookup.name) {
                     NameLookupResult::Value(MontyObject::Function { name: lookup.name.clone(), docstring: None })
                 } else {
                     NameLookupResult::Undefined
@@ -69,14 +73,13 @@ fn drive(
             RunProgress::FunctionCall(call) => {
                 printer.flush();
                 let kwargs = take_line(&call.kwargs);
-                let result = match api::call(&call.function_name, &call.args, &kwargs) {
-                    Ok(value) => ExtFunctionResult::Return(value),
-                    Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
-                    Err(CallError::Action(error)) => {
-                        let exception = api::exception_for(&call.function_name, &error);
-                        *last_refusal = Some(LastRefusal { summary: exception.summary(), error });
-                        ExtFunctionResult::Error(exception)
+                let result = if skills.offers(&call.function_name) {
+                    match skills.call(&call.function_name, &call.args, &kwargs) {
+                        Ok(value) => ExtFunctionResult::Return(value),
+                        Err(exception) => ExtFunctionResult::Error(exception),
                     }
+                } else {
+                    robot_call(&call.function_name, &call.args, &kwargs, last_refusal)
                 };
                 call.resume(result, PrintWriter::Callback(printer))?
             }
@@ -96,6 +99,25 @@ fn drive(
                 pending.abort(unsupported, PrintWriter::Callback(printer))?
             }
         };
+    }
+}
+
+/// Calls a robot function; a refusal becomes the exception the script sees, and is
+/// remembered to be recognised if it escapes.
+fn robot_call(
+    name: &str,
+    args: &[MontyObject],
+    kwargs: &[(MontyObject, MontyObject)],
+    last_refusal: &mut Option<LastRefusal>,
+) -> ExtFunctionResult {
+    match api::call(name, args, kwargs) {
+        Ok(value) => ExtFunctionResult::Return(value),
+        Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
+        Err(CallError::Action(error)) => {
+            let exception = api::exception_for(name, &error);
+            *last_refusal = Some(LastRefusal { summary: exception.summary(), error });
+            ExtFunctionResult::Error(exception)
+        }
     }
 }
 

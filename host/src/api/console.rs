@@ -30,12 +30,16 @@ impl CapturedOutput {
 
 impl Host for ApiHost {
     fn print(&mut self, text: String) -> wasmtime::Result<()> {
-        self.output.append(&text);
+        self.session.lock().output.append(&text);
         Ok(())
     }
 
+    /// A skill's own lines mean nothing in the program's report: its calls keep the
+    /// line of the program's call into it.
     fn source_line(&mut self, line: u32) -> wasmtime::Result<()> {
-        self.next_line = (line > 0).then_some(line);
+        if self.skill.is_none() {
+            self.next_line = (line > 0).then_some(line);
+        }
         Ok(())
     }
 }

@@ -8,58 +8,129 @@ mod effector;
 mod mobility;
 mod motion;
 mod perception;
+mod skills;
 
 pub use console::CapturedOutput;
 
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+
 use crate::action::{Action, ActionError, ActionErrorKind, ActionValue};
 use crate::cell::Cell;
+use crate::cell::trace::CallSite;
 use crate::geometry::{Pose, Position};
 use crate::sandbox::bindings::mortar::robot::{script, types as wit};
+use crate::sandbox::skill::SkillSet;
 use crate::sandbox::trap::HostCallLimitExceeded;
 use crate::sandbox::wasi::SimulationClock;
 
-/// The state behind the robot API for one run.
-pub struct ApiHost {
+/// The robot and what a run records about it. One per run, shared by the program and
+/// every skill it calls, so that all their actions go to the same robot and trace.
+pub struct Session {
     pub cell: Cell,
     pub output: CapturedOutput,
-    /// The source line the guest announced for its next robot call.
-    next_line: Option<u32>,
     host_calls: u64,
     max_host_calls: u64,
     clock: SimulationClock,
 }
 
-impl ApiHost {
+impl Session {
     pub fn new(cell: Cell, max_host_calls: u64, max_output_bytes: usize) -> Self {
         Self {
             cell,
             output: CapturedOutput::new(max_output_bytes),
-            next_line: None,
             host_calls: 0,
             max_host_calls,
             clock: SimulationClock::default(),
         }
     }
 
-    /// The simulated clock the guest's WASI clocks read.
+    /// The simulated clock the guests' WASI clocks read.
     pub fn clock(&self) -> &SimulationClock {
         &self.clock
     }
 
-    /// Robot API calls made so far.
+    /// Robot API calls made so far, by the program and its skills together.
     pub fn host_calls(&self) -> u64 {
         self.host_calls
     }
 
     /// Counts the call (stopping the run past the cap), performs it, advances the clock.
-    fn perform(&mut self, action: Action) -> wasmtime::Result<Result<ActionValue, wit::ActionError>> {
+    fn perform(&mut self, action: Action, site: CallSite) -> wasmtime::Result<Result<ActionValue, wit::ActionError>> {
         self.host_calls += 1;
         if self.host_calls > self.max_host_calls {
             return Err(wasmtime::Error::new(HostCallLimitExceeded(self.max_host_calls)));
         }
-        let result = self.cell.perform(action, self.next_line.take());
+        let result = self.cell.perform(action, site);
         self.clock.set_seconds(self.cell.clock_s());
         Ok(result.map_err(to_wit_error))
+    }
+}
+
+/// A handle on the run's [`Session`].
+#[derive(Clone)]
+pub struct SharedSession(Arc<Mutex<Session>>);
+
+impl SharedSession {
+    pub fn new(session: Session) -> Self {
+        Self(Arc::new(Mutex::new(session)))
+    }
+
+    /// The session. A guest call never holds it across a call into another guest, so
+    /// the lock is never contended; a poisoned lock still holds a consistent session.
+    pub fn lock(&self) -> MutexGuard<'_, Session> {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// The session back, once every guest that shared it has been dropped.
+    pub fn into_inner(self) -> Option<Session> {
+        Arc::into_inner(self.0).map(|mutex| mutex.into_inner().unwrap_or_else(PoisonError::into_inner))
+    }
+}
+
+/// The robot API as one guest instance sees it: the shared session, and who is calling.
+pub struct ApiHost {
+    session: SharedSession,
+    /// The skill this instance runs, if it is a skill's; its calls are marked with it.
+    skill: Option<String>,
+    /// The source line the guest announced for its next robot call; for a skill, the
+    /// line of the program's call into it.
+    next_line: Option<u32>,
+    /// The skills the program may call (none for a skill: skills do not call skills).
+    skills: SkillSet,
+}
+
+impl ApiHost {
+    /// The API of the run's program.
+    pub fn for_program(session: SharedSession, skills: SkillSet) -> Self {
+        Self { session, skill: None, next_line: None, skills }
+    }
+
+    /// The API of a skill's instance.
+    pub fn for_skill(session: SharedSession, skill: &str) -> Self {
+        Self { session, skill: Some(skill.to_owned()), next_line: None, skills: SkillSet::default() }
+    }
+
+    pub fn session(&self) -> &SharedSession {
+        &self.session
+    }
+
+    /// Marks the calls a skill makes from now on with the program's line `line`.
+    pub fn set_calling_line(&mut self, line: Option<u32>) {
+        self.next_line = line;
+    }
+
+    /// Drops the skills' instances, so that the session is no longer shared.
+    pub fn into_session(self) -> Option<Session> {
+        drop(self.skills);
+        self.session.into_inner()
+    }
+
+    /// Performs an action for this guest. A program's line is used once; a skill's
+    /// calls all carry the line of the program's call into the skill.
+    fn perform(&mut self, action: Action) -> wasmtime::Result<Result<ActionValue, wit::ActionError>> {
+        let line = if self.skill.is_some() { self.next_line } else { self.next_line.take() };
+        let site = CallSite { line, skill: self.skill.clone() };
+        self.session.lock().perform(action, site)
     }
 
     /// [`perform`](Self::perform) for actions that return nothing.
@@ -70,6 +141,7 @@ impl ApiHost {
 
 impl wit::Host for ApiHost {}
 impl script::Host for ApiHost {}
+impl crate::sandbox::bindings::mortar::robot::skill_types::Host for ApiHost {}
 
 pub(crate) fn to_wit_error(error: ActionError) -> wit::ActionError {
     let ActionError { kind, message } = error;

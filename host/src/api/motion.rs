@@ -17,7 +17,7 @@ impl Host for ApiHost {
     fn get_current_pose(&mut self) -> wasmtime::Result<Pose> {
         Ok(match self.perform(Action::GetCurrentPose)? {
             Ok(ActionValue::Pose(pose)) => pose_to_wit(pose),
-            _ => pose_to_wit(self.cell.robot.tool_pose()),
+            _ => pose_to_wit(self.session.lock().cell.robot.tool_pose()),
         })
     }
 

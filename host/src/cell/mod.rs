@@ -11,7 +11,7 @@ use crate::robot::base::{PathError, RobotExtent, blocked_regions, plan_path};
 use crate::robot::{ContactMode, EffectorKind, Plan, Robot, energy};
 use crate::sim::{FLOOR, World};
 use crate::task::{PersonStep, Task};
-use trace::{Effect, TraceEntry};
+use trace::{CallSite, Effect, TraceEntry};
 
 /// How long the world runs on after the program, to see whether the structure stands.
 pub const STABILITY_RUN_S: f64 = 2.0;
@@ -129,7 +129,7 @@ impl Cell {
 
     /// Performs one action and records it, whatever the outcome. `line` is the program's
     /// source line of the call, where known.
-    pub fn perform(&mut self, action: Action, line: Option<u32>) -> Result<ActionValue, ActionError> {
+    pub fn perform(&mut self, action: Action, site: CallSite) -> Result<ActionValue, ActionError> {
         let start_s = self.clock_s;
         let tool_before = self.robot.tool_pose();
         let power_before = self.standing_power_w();
@@ -143,7 +143,8 @@ impl Cell {
         let energy_j = work_j + power_before.max(self.standing_power_w()) * duration_s;
         let tool_after = self.robot.tool_pose();
         self.trace.push(TraceEntry {
-            line,
+            line: site.line,
+            skill: site.skill,
             action,
             outcome,
             effect,

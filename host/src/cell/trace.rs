@@ -31,12 +31,24 @@ pub enum Effect {
     },
 }
 
+/// Where a robot call came from: the program's line and, for a call a skill made on
+/// the program's behalf, the skill.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CallSite {
+    /// The program's source line of the call (for a skill's call: of the skill call).
+    pub line: Option<u32>,
+    /// The skill that made the call, if one did.
+    pub skill: Option<String>,
+}
+
 /// One call in the trace.
 #[derive(Clone, Debug)]
 pub struct TraceEntry {
     pub action: Action,
     /// The program's source line of the call, where known.
     pub line: Option<u32>,
+    /// The skill that made the call, if one did.
+    pub skill: Option<String>,
     pub outcome: Result<(), ActionError>,
     pub effect: Option<Effect>,
     /// Tool pose before and after the action.
@@ -83,6 +95,8 @@ pub struct TraceRecord<'a> {
     pub action: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub line: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skill: Option<&'a str>,
     pub arguments: serde_json::Value,
     pub outcome: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -106,6 +120,7 @@ impl TraceEntry {
             index,
             action: self.action.name(),
             line: self.line,
+            skill: self.skill.as_deref(),
             arguments: self.action.arguments(),
             outcome: if self.outcome.is_ok() { "ok" } else { "refused" },
             error: self.outcome.as_ref().err(),

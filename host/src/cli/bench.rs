@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::{EXIT_FAILED, bad_input};
+use crate::run::RunError;
 use crate::run::{self, Program, Run};
-use crate::sandbox::{Limits, Sandbox, SandboxError};
+use crate::sandbox::{Limits, Sandbox};
 use crate::task::Task;
 
 #[derive(Args)]
@@ -58,7 +59,7 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     }
 }
 
-fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> {
+fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, RunError> {
     let object = task.file.objects.first().map_or("brick_1", |o| o.name.as_str()).to_owned();
     let cache = std::env::temp_dir().join(format!("mortar-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&cache);
@@ -98,15 +99,15 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, SandboxError> 
     let check = execute(&cold, task, &program)?;
     lines.push(format!(
         "100-action program end to end ({} actions, {:.0} s simulated): {}",
-        check.outcome.api.host_calls(),
-        check.outcome.api.cell.clock_s(),
+        check.outcome.session.host_calls(),
+        check.outcome.session.cell.clock_s(),
         describe_ms(&runs)
     ));
     Ok(lines)
 }
 
 /// A task's reference program, end to end, in one process with a warm sandbox.
-fn measure_end_to_end(task: &Task, program: &Program, iterations: usize) -> Result<Vec<String>, SandboxError> {
+fn measure_end_to_end(task: &Task, program: &Program, iterations: usize) -> Result<Vec<String>, RunError> {
     let sandbox = Sandbox::new(Sandbox::default_cache_dir())?;
     let once = || {
         let started = std::time::Instant::now();
@@ -114,7 +115,7 @@ fn measure_end_to_end(task: &Task, program: &Program, iterations: usize) -> Resu
         let report = run.report();
         let met = report.task_met();
         let simulated = report.working_time_s;
-        Ok::<_, SandboxError>((started.elapsed().as_secs_f64() * 1000.0, simulated, met))
+        Ok::<_, RunError>((started.elapsed().as_secs_f64() * 1000.0, simulated, met))
     };
     let (_, simulated, met) = once()?;
     let wall = repeat(iterations, || once().map(|(ms, _, _)| ms))?;
@@ -135,12 +136,12 @@ fn hundred_actions(task: &Task) -> String {
     )
 }
 
-fn execute(sandbox: &Sandbox, task: &Task, source: &str) -> Result<Run, SandboxError> {
-    let program = Program { path: PathBuf::from("bench.py"), source: source.to_owned() };
+fn execute(sandbox: &Sandbox, task: &Task, source: &str) -> Result<Run, RunError> {
+    let program = Program::python("bench.py", source);
     run::run(sandbox, task.clone(), program, Limits::default())
 }
 
-fn repeat(n: usize, mut sample: impl FnMut() -> Result<f64, SandboxError>) -> Result<Vec<f64>, SandboxError> {
+fn repeat(n: usize, mut sample: impl FnMut() -> Result<f64, RunError>) -> Result<Vec<f64>, RunError> {
     (0..n).map(|_| sample()).collect()
 }
 

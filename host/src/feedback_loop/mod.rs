@@ -14,8 +14,9 @@ use serde_json::{Value, json};
 
 use crate::llm::{Client, Conversation, LlmError, Message, Role, code};
 use crate::prompt::{self, Findings, Prompt, PromptError, PromptOptions};
+use crate::run::RunError;
 use crate::run::{self, Program};
-use crate::sandbox::{Limits, Sandbox, SandboxError};
+use crate::sandbox::{Limits, Sandbox};
 use crate::task::Task;
 use transcript::{Event, PromptKind, Transcript, TranscriptError};
 
@@ -44,8 +45,8 @@ pub enum LoopError {
     Transcript(#[from] TranscriptError),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
-    #[error("internal: the sandbox failed: {0}")]
-    Sandbox(#[from] SandboxError),
+    #[error("the program could not be run: {0}")]
+    Run(#[from] RunError),
     #[error("{0}")]
     Resume(String),
 }
@@ -283,7 +284,7 @@ impl<'a> FeedbackLoop<'a> {
         let report = match &code {
             Some(code) => {
                 self.write(&dir.join("program.py"), code)?;
-                let program = Program { path: PathBuf::from(format!("round-{round}.py")), source: code.clone() };
+                let program = Program::python(format!("round-{round}.py"), code.clone());
                 let run = run::run(self.sandbox, self.task.clone(), program, self.settings.limits.clone())?;
                 serde_json::to_value(run.report()).unwrap_or(Value::Null)
             }

@@ -34,6 +34,11 @@ impl ComponentCache {
         Self { directory, loaded: Mutex::new(HashMap::new()) }
     }
 
+    /// The folder of the disk cache, if there is one.
+    pub fn directory(&self) -> Option<&std::path::Path> {
+        self.directory.as_deref()
+    }
+
     /// The default location: `$MORTAR_CACHE_DIR`, else `$XDG_CACHE_HOME/mortar`, else
     /// `$HOME/.cache/mortar`.
     pub fn default_directory() -> Option<PathBuf> {

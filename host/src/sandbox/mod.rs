@@ -6,6 +6,7 @@ pub mod cache;
 pub mod imports;
 pub mod limits;
 mod python;
+pub mod skill;
 pub mod trap;
 pub mod wasi;
 
@@ -14,14 +15,16 @@ use std::sync::{Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
 use serde::Serialize;
-use wasmtime::component::{Component, HasSelf, Linker, ResourceTable};
+use wasmtime::component::{Component, HasSelf, InstancePre, Linker, ResourceTable};
 use wasmtime::{Config, Engine, Store};
 use wasmtime_wasi::{WasiCtx, WasiCtxView, WasiView};
 
-use crate::api::ApiHost;
+use crate::api::{ApiHost, Session, SharedSession};
 pub use cache::CacheSource;
 pub use limits::Limits;
 pub use python::{FailureKind, ScriptFailure};
+pub use skill::SkillComponent;
+use skill::SkillSet;
 pub use trap::{TrapKind, TrapReport};
 
 /// The Python interpreter component, built from guests/python by build.rs.
@@ -41,6 +44,26 @@ pub enum SandboxError {
     RefusedImports { what: String, imports: Vec<String> },
     #[error("cannot link the {what} component: {message}")]
     Link { what: String, message: String },
+    #[error("the {what} component is not a mortar program: {message}")]
+    NotAProgram { what: String, message: String },
+    #[error("the skill '{skill}' cannot be used: {message}")]
+    Skill { skill: String, message: String },
+    #[error("internal: the robot session is still shared after the run")]
+    SessionShared,
+}
+
+/// The guest that runs a program.
+pub enum Guest<'a> {
+    /// A Python script, run by the embedded interpreter.
+    Python { source: &'a str, filename: &'a str },
+    /// A component of the `program` world (Rust or any language).
+    Component(&'a ProgramComponent),
+}
+
+/// A component of the `program` world, compiled and checked, ready to instantiate.
+pub struct ProgramComponent {
+    pre: InstancePre<SessionState>,
+    source: CacheSource,
 }
 
 /// How a run ended.
@@ -67,7 +90,7 @@ pub struct SandboxTiming {
 pub struct RunOutcome {
     pub ended: Ended,
     pub fuel_consumed: u64,
-    pub api: ApiHost,
+    pub session: Session,
     pub timing: SandboxTiming,
 }
 
@@ -98,6 +121,12 @@ impl Sandbox {
     /// The default cache location (see [`cache::ComponentCache::default_directory`]).
     pub fn default_cache_dir() -> Option<PathBuf> {
         cache::ComponentCache::default_directory()
+    }
+
+    /// Where Rust programs are built and their components kept: `rust/` in the cache
+    /// folder, or in the system's temporary folder when the cache is in memory only.
+    pub fn rust_dir(&self) -> PathBuf {
+        self.cache.directory().map_or_else(|| std::env::temp_dir().join("mortar-rust"), |dir| dir.join("rust"))
     }
 
     /// Sets up the engine. `cache_dir` holds precompiled components (none: memory only).
@@ -149,52 +178,101 @@ impl Sandbox {
         Ok((pre, source))
     }
 
-    /// Runs a Python script against `api` under `limits`. Only a broken sandbox is an
-    /// error; every way the script can end is an [`Ended`].
-    pub fn run_python(
+    /// Compiles, checks and prepares a component of the `program` world.
+    pub fn load_program(&self, what: &str, wasm: &[u8]) -> Result<ProgramComponent, SandboxError> {
+        let (component, source) = self.load_component(what, wasm)?;
+        let pre = self
+            .linker
+            .instantiate_pre(&component)
+            .map_err(|e| SandboxError::Link { what: what.into(), message: format!("{e:#}") })?;
+        Ok(ProgramComponent { pre, source })
+    }
+
+    /// Compiles, checks and prepares a component of the `skill` world; `name` is the
+    /// name programs call it by.
+    pub fn load_skill(&self, name: &str, wasm: &[u8]) -> Result<SkillComponent, SandboxError> {
+        let what = format!("skill '{name}'");
+        let (component, _) = self.load_component(&what, wasm)?;
+        let pre = self
+            .linker
+            .instantiate_pre(&component)
+            .map_err(|e| SandboxError::Link { what: what.clone(), message: format!("{e:#}") })?;
+        Ok(SkillComponent { name: name.to_owned(), pre })
+    }
+
+    /// Runs `guest` against `session`, with `skills` callable, under `limits`. Only a
+    /// broken sandbox or an unusable skill is an error; every way the program can end
+    /// is an [`Ended`].
+    pub fn run(
         &self,
-        source: &str,
-        filename: &str,
-        api: ApiHost,
+        guest: Guest<'_>,
+        session: Session,
+        skills: &[SkillComponent],
         limits: &Limits,
     ) -> Result<RunOutcome, SandboxError> {
         let load_started = Instant::now();
-        let (pre, component_source) = self.python()?;
+        let (pre, component_source) = match &guest {
+            Guest::Python { .. } => {
+                let (pre, source) = self.python()?;
+                (pre.instance_pre().clone(), source)
+            }
+            Guest::Component(program) => (program.pre.clone(), program.source),
+        };
         let load_ms = elapsed_ms(load_started);
 
-        let mut store = self.new_store(api, limits);
+        let session = SharedSession::new(session);
+        let skill_set =
+            SkillSet::start(skills, &session, limits, |api| self.new_store(api, limits), &robot_functions())?;
+        let mut store = self.new_store(ApiHost::for_program(session, skill_set), limits);
         let instantiate_started = Instant::now();
         let instance = pre.instantiate(&mut store);
         let instantiate_ms = elapsed_ms(instantiate_started);
 
         let run_started = Instant::now();
-        let script_limits = bindings::mortar::robot::script::ScriptLimits {
-            memory_bytes: limits.memory_bytes as u64,
-            max_recursion_depth: limits.max_recursion_depth,
-        };
-        let result =
-            instance.and_then(|instance| instance.call_run_script(&mut store, source, filename, script_limits));
+        let result = instance.and_then(|instance| match guest {
+            Guest::Python { source, filename } => {
+                let script_limits = bindings::mortar::robot::script::ScriptLimits {
+                    memory_bytes: limits.memory_bytes as u64,
+                    max_recursion_depth: limits.max_recursion_depth,
+                };
+                let run = bindings::PythonInterpreter::new(&mut store, &instance)?;
+                Ok(run.call_run_script(&mut store, source, filename, script_limits)?.map_err(python::script_failure))
+            }
+            Guest::Component(_) => {
+                let run = instance
+                    .get_typed_func::<(), (Result<(), String>,)>(&mut store, "run")
+                    .map_err(|e| wasmtime::Error::new(NotAProgram(format!("{e:#}"))))?;
+                Ok(run.call(&mut store, ())?.0.map_err(python::returned_error))
+            }
+        });
         let run_ms = elapsed_ms(run_started);
 
         let ended = match result {
             Ok(Ok(())) => Ended::Completed,
-            Ok(Err(failure)) => Ended::ScriptFailed(python::script_failure(failure)),
-            Err(error) => Ended::Trapped(trap::classify(&error, limits, store.data().limiter.refused_growth_to)),
+            Ok(Err(failure)) => Ended::ScriptFailed(failure),
+            Err(error) => {
+                if let Some(NotAProgram(message)) = error.downcast_ref::<NotAProgram>() {
+                    return Err(SandboxError::NotAProgram { what: "program".into(), message: message.clone() });
+                }
+                let refused_growth = store.data().limiter.refused_growth_to;
+                Ended::Trapped(trap::classify(&error, "the program", limits, refused_growth))
+            }
         };
         let fuel_consumed = limits.fuel.saturating_sub(store.get_fuel().unwrap_or(0));
-        let api = store.into_data().api;
+        let session = store.into_data().api.into_session().ok_or(SandboxError::SessionShared)?;
         Ok(RunOutcome {
             ended,
             fuel_consumed,
-            api,
+            session,
             timing: SandboxTiming { component_source, load_ms, instantiate_ms, run_ms },
         })
     }
 
     /// A store with fuel, memory limiter and deadline set.
     fn new_store(&self, api: ApiHost, limits: &Limits) -> Store<SessionState> {
+        let clock = api.session().lock().clock().clone();
         let state = SessionState {
-            wasi: wasi::empty_context(api.clock()),
+            wasi: wasi::empty_context(&clock),
             table: ResourceTable::new(),
             limiter: limits::MemoryLimiter::new(limits.memory_bytes),
             api,
@@ -208,6 +286,16 @@ impl Sandbox {
         store.epoch_deadline_trap();
         store
     }
+}
+
+/// A component that lacks the `program` world's `run` export.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct NotAProgram(String);
+
+/// The Python names of the robot API, which a skill's functions may not take.
+fn robot_functions() -> Vec<String> {
+    crate::prompt::api_library::functions().into_iter().map(|function| function.name).collect()
 }
 
 /// Advances the engine's epoch in the background, so that a run past its deadline is

@@ -26,6 +26,11 @@ pub struct ScriptFailure {
     pub action_error: Option<ActionError>,
 }
 
+/// The error string a compiled program's `run` returned: a runtime error without a line.
+pub fn returned_error(message: String) -> ScriptFailure {
+    ScriptFailure { kind: FailureKind::Runtime, traceback: message.clone(), message, line: None, action_error: None }
+}
+
 pub fn script_failure(failure: script::Failure) -> ScriptFailure {
     ScriptFailure {
         kind: match failure.kind {

@@ -30,9 +30,15 @@ pub struct TrapReport {
     pub message: String,
 }
 
-/// Classifies the error a guest call returned. `memory_refused_at` is the size of a
-/// memory growth the limiter refused during the run, if any.
-pub fn classify(error: &wasmtime::Error, limits: &Limits, memory_refused_at: Option<usize>) -> TrapReport {
+/// Classifies the error a guest call returned. `subject` names the guest in the message
+/// ("the program", "the skill 'courses'"); `memory_refused_at` is the size of a memory
+/// growth the limiter refused during the run, if any.
+pub fn classify(
+    error: &wasmtime::Error,
+    subject: &str,
+    limits: &Limits,
+    memory_refused_at: Option<usize>,
+) -> TrapReport {
     if let Some(limit) = error.downcast_ref::<HostCallLimitExceeded>() {
         return report(TrapKind::HostCallLimit, format!("{limit}; the run was stopped"));
     }
@@ -42,32 +48,30 @@ pub fn classify(error: &wasmtime::Error, limits: &Limits, memory_refused_at: Opt
         (Some(Trap::OutOfFuel), _) => report(
             TrapKind::OutOfFuel,
             format!(
-                "the program ran out of fuel: it used up its budget of {} instructions (an endless loop, or far too much computation)",
+                "{subject} ran out of fuel: it used up its budget of {} instructions (an endless loop, or far too much computation)",
                 limits.fuel
             ),
         ),
-        (Some(Trap::Interrupt), _) => report(
-            TrapKind::Deadline,
-            format!("the program passed the wall-clock deadline of {} ms", limits.deadline_ms),
-        ),
-        (Some(Trap::StackOverflow), _) => report(
-            TrapKind::StackOverflow,
-            "the program overflowed the interpreter's stack (recursion or nesting too deep)".to_owned(),
-        ),
+        (Some(Trap::Interrupt), _) => {
+            report(TrapKind::Deadline, format!("{subject} passed the wall-clock deadline of {} ms", limits.deadline_ms))
+        }
+        (Some(Trap::StackOverflow), _) => {
+            report(TrapKind::StackOverflow, format!("{subject} overflowed its stack (recursion or nesting too deep)"))
+        }
         (_, Some(requested)) => report(
             TrapKind::OutOfMemory,
             format!(
-                "the program ran out of memory: the limit is {:.0} MiB and a growth to {:.1} MiB was refused",
+                "{subject} ran out of memory: the limit is {:.0} MiB and a growth to {:.1} MiB was refused",
                 mib(limits.memory_bytes),
                 mib(requested)
             ),
         ),
         (Some(Trap::UnreachableCodeReached), None) => report(
             TrapKind::GuestPanic,
-            "the interpreter aborted (a guest panic); this is a bug in the guest, not in the program".to_owned(),
+            format!("{subject} aborted: a panic, an abort or an unreachable instruction in the guest"),
         ),
-        (Some(other), None) => report(TrapKind::Other, format!("the guest trapped: {other}")),
-        (None, None) => report(TrapKind::Other, format!("the guest failed: {error:#}")),
+        (Some(other), None) => report(TrapKind::Other, format!("{subject} trapped: {other}")),
+        (None, None) => report(TrapKind::Other, format!("{subject} failed: {error:#}")),
     }
 }
 
@@ -96,7 +100,7 @@ mod tests {
     #[test]
     fn endless_recursion_is_a_stack_overflow() {
         let error = trap_of(r#"(module (func $run (export "run") call $run))"#, u64::MAX);
-        let report = classify(&error, &Limits::default(), None);
+        let report = classify(&error, "the program", &Limits::default(), None);
         assert_eq!(report.kind, TrapKind::StackOverflow);
         assert!(report.message.contains("overflowed"), "{}", report.message);
     }
@@ -104,14 +108,14 @@ mod tests {
     #[test]
     fn an_endless_loop_is_out_of_fuel() {
         let error = trap_of(r#"(module (func (export "run") (loop br 0)))"#, 1_000_000);
-        assert_eq!(classify(&error, &Limits::default(), None).kind, TrapKind::OutOfFuel);
+        assert_eq!(classify(&error, "the program", &Limits::default(), None).kind, TrapKind::OutOfFuel);
     }
 
     #[test]
     fn an_abort_after_a_refused_growth_is_out_of_memory_and_otherwise_a_guest_panic() {
         let error = trap_of(r#"(module (func (export "run") unreachable))"#, u64::MAX);
-        assert_eq!(classify(&error, &Limits::default(), None).kind, TrapKind::GuestPanic);
-        let report = classify(&error, &Limits::default(), Some(300 << 20));
+        assert_eq!(classify(&error, "the program", &Limits::default(), None).kind, TrapKind::GuestPanic);
+        let report = classify(&error, "the program", &Limits::default(), Some(300 << 20));
         assert_eq!(report.kind, TrapKind::OutOfMemory);
         assert!(
             report.message.contains("the limit is 256 MiB and a growth to 300.0 MiB was refused"),

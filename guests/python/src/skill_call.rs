@@ -1,0 +1,123 @@
+//! Calls into the skills loaded for the run: a skill function is a Python function
+//! whose arguments become WIT `value`s and whose result comes back as a Python value.
+
+use monty_types::{ExcType, MontyException, MontyObject};
+
+use crate::api;
+use crate::mortar::robot::skill_types::Value;
+use crate::mortar::robot::skills::{self, SkillFunction};
+
+/// The skill functions of this run, read once from the host.
+pub struct Skills {
+    functions: Vec<SkillFunction>,
+}
+
+impl Skills {
+    pub fn load() -> Self {
+        Self { functions: skills::functions() }
+    }
+
+    /// Whether `name` is a skill function.
+    pub fn offers(&self, name: &str) -> bool {
+        self.find(name).is_some()
+    }
+
+    fn find(&self, name: &str) -> Option<&SkillFunction> {
+        self.functions.iter().find(|function| function.info.name == name)
+    }
+
+    /// Calls the skill function `name`; a failure inside the skill is a RuntimeError
+    /// whose message names the skill.
+    pub fn call(
+        &self,
+        name: &str,
+        args: &[MontyObject],
+        kwargs: &[(MontyObject, MontyObject)],
+    ) -> Result<MontyObject, MontyException> {
+        let Some(function) = self.find(name) else {
+            return Err(MontyException::new(ExcType::NameError, Some(format!("name '{name}' is not defined"))));
+        };
+        let params: Vec<&str> = function.info.params.iter().map(|p| p.name.as_str()).collect();
+        let bound = api::bind(name, &params, args, kwargs)?;
+        let values = bound
+            .iter()
+            .zip(&params)
+            .map(|(value, param)| {
+                to_value(value).ok_or_else(|| {
+                    MontyException::new(
+                        ExcType::TypeError,
+                        Some(format!(
+                            "{name}() argument '{param}': a skill takes None, bool, int, float, str, a list of numbers or of strings, or a list of number lists; got {value}"
+                        )),
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        match skills::call(name, &values) {
+            Ok(value) => Ok(to_python(value)),
+            Err(message) => Err(MontyException::new(ExcType::RuntimeError, Some(message))),
+        }
+    }
+}
+
+/// A Python value as a skill value, if it has one.
+fn to_value(value: &MontyObject) -> Option<Value> {
+    match value {
+        MontyObject::None => Some(Value::None),
+        MontyObject::Bool(flag) => Some(Value::Flag(*flag)),
+        MontyObject::Int(number) => Some(Value::Integer(*number)),
+        MontyObject::Float(number) => Some(Value::Number(*number)),
+        MontyObject::String(text) => Some(Value::Text(text.clone())),
+        MontyObject::List(items) | MontyObject::Tuple(items) => list_value(items),
+        _ => None,
+    }
+}
+
+/// A list as `numbers`, `texts` or `number-lists`; an empty list is empty `numbers`.
+fn list_value(items: &[MontyObject]) -> Option<Value> {
+    if let Some(numbers) = items.iter().map(number).collect::<Option<Vec<f64>>>() {
+        return Some(Value::Numbers(numbers));
+    }
+    if let Some(texts) = items.iter().map(text).collect::<Option<Vec<String>>>() {
+        return Some(Value::Texts(texts));
+    }
+    items
+        .iter()
+        .map(|item| match item {
+            MontyObject::List(inner) | MontyObject::Tuple(inner) => inner.iter().map(number).collect(),
+            _ => None,
+        })
+        .collect::<Option<Vec<Vec<f64>>>>()
+        .map(Value::NumberLists)
+}
+
+fn number(value: &MontyObject) -> Option<f64> {
+    match value {
+        MontyObject::Float(number) => Some(*number),
+        #[allow(clippy::cast_precision_loss)]
+        MontyObject::Int(number) => Some(*number as f64),
+        _ => None,
+    }
+}
+
+fn text(value: &MontyObject) -> Option<String> {
+    match value {
+        MontyObject::String(text) => Some(text.clone()),
+        _ => None,
+    }
+}
+
+/// A skill's result as a Python value.
+fn to_python(value: Value) -> MontyObject {
+    let floats = |numbers: Vec<f64>| MontyObject::List(numbers.into_iter().map(MontyObject::Float).collect());
+    match value {
+        Value::None => MontyObject::None,
+        Value::Flag(flag) => MontyObject::Bool(flag),
+        Value::Integer(number) => MontyObject::Int(number),
+        Value::Number(number) => MontyObject::Float(number),
+        Value::Text(text) => MontyObject::String(text),
+        Value::Numbers(numbers) => floats(numbers),
+        Value::Texts(texts) => MontyObject::List(texts.into_iter().map(MontyObject::String).collect()),
+        Value::NumberLists(lists) => MontyObject::List(lists.into_iter().map(floats).collect()),
+    }
+}
