@@ -4,6 +4,7 @@
 
 #![allow(dead_code)]
 
+pub mod components;
 pub mod scripted_server;
 
 use std::path::{Path, PathBuf};

@@ -158,16 +158,17 @@ fn content_key(source: &str) -> String {
     hasher.finalize().iter().map(|byte| format!("{byte:02x}")).collect()
 }
 
-/// Writes the template with `source` as its program, leaving the rest of `dir` (an
-/// earlier build's files) alone.
+/// Writes the template with `source` as its program. The template's own files keep
+/// their times when unchanged; the program is always written anew, so that cargo
+/// rebuilds it even if a crate elsewhere with the same name built into the same
+/// target directory since.
 fn write_template(dir: &Path, source: &str) -> std::io::Result<()> {
     for (path, text) in TEMPLATE_FILES.iter().copied().chain([(PROGRAM_FILE, source)]) {
         let target = dir.join(path);
         if let Some(parent) = target.parent() {
             std::fs::create_dir_all(parent)?;
         }
-        // Unchanged files keep their times, so cargo does not rebuild for nothing.
-        if std::fs::read_to_string(&target).ok().as_deref() != Some(text) {
+        if path == PROGRAM_FILE || std::fs::read_to_string(&target).ok().as_deref() != Some(text) {
             std::fs::write(&target, text)?;
         }
     }
