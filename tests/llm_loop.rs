@@ -389,3 +389,33 @@ fn interactive_shows_the_round_s_report_and_the_user_can_accept_the_program() {
     assert_eq!(server.requests().len(), 1);
     assert_eq!(std::fs::read_to_string(dir.join("out/final.py")).unwrap(), wrong_parameter());
 }
+
+/// The guest template's program (task 1 in Rust) in a reply's ```rust block.
+fn with_rust_program(program: &str) -> String {
+    format!("Here is the program.\n\n```rust\n{program}```\n")
+}
+
+#[test]
+fn a_rust_program_with_a_type_error_is_fed_back_as_a_syntax_error_and_fixed() {
+    let dir = scratch("rust-type-error");
+    let good = std::fs::read_to_string(common::root().join("guest-template/src/program.rs")).unwrap();
+    let bad = good.replace("let name = format!(\"brick_{order}\");", "let name: f64 = format!(\"brick_{order}\");");
+    assert_ne!(bad, good);
+    let bad_line = bad.lines().position(|l| l.contains("let name: f64")).unwrap() + 1;
+    let server = ScriptedServer::start(vec![
+        Answer::ok(openai_reply(&with_rust_program(&bad))),
+        Answer::ok(openai_reply(&with_rust_program(&good))),
+    ]);
+    let result = output(generate(&dir, "openai", &server, &["--language", "rust"]));
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result));
+
+    let requests = server.requests();
+    let system = requests[0].body["messages"][0]["content"].as_str().unwrap().to_owned();
+    assert!(system.contains("```rust") && system.contains("pub fn run() -> Result<(), Failure>"), "{system}");
+    let feedback = last_user_message(&requests[1].body);
+    assert!(feedback.contains(&format!("syntax at line {bad_line}")), "{feedback}");
+    assert!(feedback.contains("E0308: mismatched types"), "{feedback}");
+    let out = dir.join("out");
+    assert!(out.join("round-0/program.rs").is_file());
+    assert_eq!(std::fs::read_to_string(out.join("final.rs")).unwrap(), good);
+}

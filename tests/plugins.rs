@@ -86,6 +86,17 @@ fn a_python_program_calling_the_course_skill_completes_task_1_with_the_skill_in_
 }
 
 #[test]
+fn the_course_skill_describes_its_function_for_the_prompts() {
+    let skill = load_skill(&course_skill(&scratch("course-skill-docs")));
+    let docs = run::skill_docs(sandbox(), &[skill], &brick_wall()).unwrap();
+    assert_eq!(docs.len(), 1);
+    assert_eq!(docs[0].skill, "course_skill");
+    assert_eq!(docs[0].signature, "lay_course(pieces, first_order, safe_distance)");
+    assert!(docs[0].doc.starts_with("Lays the pieces one after another"), "{}", docs[0].doc);
+    assert!(docs[0].doc.contains("safe_distance: approach and retreat height"), "{}", docs[0].doc);
+}
+
+#[test]
 fn a_skill_error_is_a_python_exception_naming_the_skill() {
     let skill = load_skill(&course_skill(&scratch("course-skill-errors")));
     let program = "\

@@ -5,7 +5,7 @@
 
 mod common;
 
-use mortar::prompt::{self, Findings, Method, PromptOptions, api_library};
+use mortar::prompt::{self, Findings, Language, Method, PromptOptions, SkillDoc, api_library};
 use mortar::task::Task;
 
 fn task_1() -> Task {
@@ -13,7 +13,7 @@ fn task_1() -> Task {
 }
 
 fn options(method: Method) -> PromptOptions {
-    PromptOptions { method, api: true, coa: true, low_level: false }
+    PromptOptions { method, api: true, coa: true, low_level: false, language: Language::Python }
 }
 
 fn both(prompt: &prompt::Prompt) -> String {
@@ -24,7 +24,7 @@ fn both(prompt: &prompt::Prompt) -> String {
 fn the_initial_prompts_of_the_three_methods() {
     let task = task_1();
     for (name, method) in [("hrcpg", Method::Hrcpg), ("flat", Method::Flat), ("cap", Method::Cap)] {
-        let prompt = prompt::initial(&task, &options(method)).unwrap();
+        let prompt = prompt::initial(&task, &options(method), &[]).unwrap();
         insta::assert_snapshot!(format!("initial_{name}"), both(&prompt));
     }
 }
@@ -38,17 +38,17 @@ fn the_low_level_prompt_lists_the_primitive_level_and_the_robot_limits() {
     }
     assert!(prompt.user.contains("joint 2: -65° to 85°, at most 90 °/s"), "{}", prompt.user);
     insta::assert_snapshot!("low_level", both(&prompt));
-    let both_parts = prompt::initial(&task, &PromptOptions { low_level: true, ..options(Method::Hrcpg) }).unwrap();
+    let both_parts = prompt::initial(&task, &PromptOptions { low_level: true, ..options(Method::Hrcpg) }, &[]).unwrap();
     assert!(both_parts.user.contains("## Your role") && both_parts.user.contains("## Low-level policies"));
 }
 
 #[test]
 fn the_ablations_leave_out_the_api_library_and_the_chain_of_action() {
     let task = task_1();
-    let no_api = prompt::initial(&task, &PromptOptions { api: false, ..options(Method::Hrcpg) }).unwrap();
+    let no_api = prompt::initial(&task, &PromptOptions { api: false, ..options(Method::Hrcpg) }, &[]).unwrap();
     assert!(!no_api.user.contains("## API library") && no_api.user.contains("## Chain of Action"));
     insta::assert_snapshot!("initial_hrcpg_no_api", both(&no_api));
-    let vanilla = prompt::initial(&task, &PromptOptions { coa: false, ..options(Method::Hrcpg) }).unwrap();
+    let vanilla = prompt::initial(&task, &PromptOptions { coa: false, ..options(Method::Hrcpg) }, &[]).unwrap();
     assert!(vanilla.user.contains("## API library") && !vanilla.user.contains("## Chain of Action"));
     insta::assert_snapshot!("initial_hrcpg_no_coa", both(&vanilla));
 }
@@ -87,7 +87,7 @@ fn the_feedback_and_performance_prompts() {
 
 #[test]
 fn the_api_text_in_the_prompts_is_the_wit_doc_of_every_function() {
-    let prompt = prompt::initial(&task_1(), &options(Method::Hrcpg)).unwrap();
+    let prompt = prompt::initial(&task_1(), &options(Method::Hrcpg), &[]).unwrap();
     let wit_dir = common::root().join("wit");
     let mut checked = 0;
     for function in api_library::action_level() {
@@ -135,4 +135,24 @@ fn every_parameter_the_api_library_names_is_accepted_by_python_as_a_keyword() {
         checked += 1;
     }
     assert_eq!(checked, 26, "both levels");
+}
+
+#[test]
+fn skill_functions_join_the_api_library_in_every_method_but_not_for_rust() {
+    let skills = [SkillDoc {
+        skill: "course_skill".into(),
+        signature: "lay_course(pieces, first_order, safe_distance)".into(),
+        doc: "Lays the pieces one after another.".into(),
+    }];
+    for method in [Method::Hrcpg, Method::Flat, Method::Cap] {
+        let prompt = prompt::initial(&task_1(), &options(method), &skills).unwrap();
+        assert!(prompt.user.contains("lay_course(pieces, first_order, safe_distance)"), "{}", method.name());
+        assert!(prompt.system.contains("the skill functions"), "{}", prompt.system);
+    }
+    let hrcpg = prompt::initial(&task_1(), &options(Method::Hrcpg), &skills).unwrap();
+    assert!(hrcpg.user.contains("(skill `course_skill`): Lays the pieces one after another."), "{}", hrcpg.user);
+    let rust = PromptOptions { language: Language::Rust, ..options(Method::Hrcpg) };
+    let prompt = prompt::initial(&task_1(), &rust, &skills).unwrap();
+    assert!(!prompt.user.contains("lay_course"), "compiled programs cannot call skills");
+    assert!(prompt.system.contains("src/program.rs"), "{}", prompt.system);
 }

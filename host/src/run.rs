@@ -7,6 +7,7 @@ use crate::api::Session;
 use crate::cell::Cell;
 use crate::load::{self, LoadError};
 use crate::metrics::{Report, RunFacts, Timing, Usage, build_report};
+use crate::prompt::{Language, SkillDoc};
 use crate::rust_build::{BuildError, RustBuilder};
 use crate::sandbox::{
     CacheSource, Ended, Guest, Limits, RunOutcome, Sandbox, SandboxError, SandboxTiming, SkillComponent,
@@ -21,6 +22,16 @@ pub enum Code {
     Rust(String),
     /// A component of the `program` world, from any language.
     Component(Vec<u8>),
+}
+
+impl Code {
+    /// A program's source in `language`.
+    pub fn for_language(language: Language, source: String) -> Self {
+        match language {
+            Language::Python => Code::Python(source),
+            Language::Rust => Code::Rust(source),
+        }
+    }
 }
 
 /// A program to run.
@@ -119,6 +130,28 @@ pub enum RunError {
     Sandbox(#[from] SandboxError),
     #[error("{}: {message}", path.display())]
     Build { path: PathBuf, message: String },
+}
+
+/// The functions of `skills` as the prompts show them: signature and doc with the
+/// parameters described.
+pub fn skill_docs(sandbox: &Sandbox, skills: &[SkillComponent], task: &Task) -> Result<Vec<SkillDoc>, SandboxError> {
+    let limits = Limits::default();
+    let session = Session::new(Cell::new(task), limits.max_host_calls, limits.max_output_bytes);
+    let functions = sandbox.skill_functions(skills, session, &limits)?;
+    Ok(functions
+        .into_iter()
+        .map(|function| {
+            let info = function.info;
+            let names: Vec<&str> = info.params.iter().map(|p| p.name.as_str()).collect();
+            let params: Vec<String> = info.params.iter().map(|p| format!("{}: {}", p.name, p.description)).collect();
+            let doc = if params.is_empty() {
+                info.doc.clone()
+            } else {
+                format!("{} Parameters: {}.", info.doc.trim_end(), params.join("; "))
+            };
+            SkillDoc { skill: function.skill, signature: format!("{}({})", info.name, names.join(", ")), doc }
+        })
+        .collect())
 }
 
 /// Runs `program` on `task` in `sandbox`, without skills.

@@ -9,7 +9,7 @@ use super::provider::ProviderArgs;
 use super::{EXIT_FAILED, SandboxArgs, bad_input};
 use crate::feedback_loop::{FeedbackLoop, LoopError, LoopSettings};
 use crate::llm::Client;
-use crate::prompt::{Method, PromptOptions};
+use crate::prompt::{Language, Method, PromptOptions};
 use crate::sandbox::Sandbox;
 use crate::task::Task;
 
@@ -32,6 +32,13 @@ pub struct GenerateArgs {
     /// primitive-level (MoveIt-like) API as well.
     #[arg(long)]
     low_level: bool,
+    /// The language the LLM writes the program in (Rust: the guest template's src/program.rs).
+    #[arg(long, value_enum, default_value_t = Language::Python)]
+    language: Language,
+    /// A skill component (.wasm) the programs may call, its functions listed in the
+    /// prompt; repeatable (Python programs only).
+    #[arg(long = "skill", value_name = "SKILL.wasm")]
+    skills: Vec<PathBuf>,
     /// Feedback rounds after the first program, at most.
     #[arg(long, default_value_t = 5)]
     rounds: u32,
@@ -68,8 +75,25 @@ pub fn run(args: &GenerateArgs) -> ExitCode {
         Ok(sandbox) => sandbox,
         Err(error) => return bad_input(format!("internal: {error}")),
     };
+    if args.language == Language::Rust && (args.method == Method::Cap || args.low_level || !args.skills.is_empty()) {
+        return bad_input(
+            "--language rust works with --method hrcpg or flat, without --low-level and --skill \
+             (those prompts are Python's, and compiled programs do not call skills)",
+        );
+    }
+    let skills = match super::load_skills(&sandbox, &args.skills) {
+        Ok(skills) => skills,
+        Err(message) => return bad_input(message),
+    };
     let settings = LoopSettings {
-        options: PromptOptions { method: args.method, api: !args.no_api, coa: !args.no_coa, low_level: args.low_level },
+        options: PromptOptions {
+            method: args.method,
+            api: !args.no_api,
+            coa: !args.no_coa,
+            low_level: args.low_level,
+            language: args.language,
+        },
+        skills,
         rounds: args.rounds,
         optimize: args.optimize,
         interactive: args.interactive,

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::feedback_loop::{FeedbackLoop, LoopError, LoopSettings};
 use crate::llm::{Client, ProviderConfig};
-use crate::prompt::{Findings, Method, PromptOptions};
+use crate::prompt::{Findings, Language, Method, PromptOptions};
 use crate::sandbox::{Limits, Sandbox};
 use crate::task::Task;
 
@@ -38,7 +38,13 @@ impl Setting {
     }
 
     fn options(self, method: Method) -> PromptOptions {
-        PromptOptions { method, api: self != Setting::NoApi, coa: self != Setting::NoCoa, low_level: false }
+        PromptOptions {
+            method,
+            api: self != Setting::NoApi,
+            coa: self != Setting::NoCoa,
+            low_level: false,
+            language: Language::Python,
+        }
     }
 }
 
@@ -129,6 +135,7 @@ impl EvalPlan {
                 out_dir: dir.clone(),
                 resume: true,
                 limits: self.limits.clone(),
+                skills: Vec::new(),
             };
             let outcome = FeedbackLoop::new(task, &client, sandbox, settings).run();
             let llm_error = match outcome {

@@ -15,8 +15,9 @@ use serde_json::{Value, json};
 use crate::llm::{Client, Conversation, LlmError, Message, Role, code};
 use crate::prompt::{self, Findings, Prompt, PromptError, PromptOptions};
 use crate::run::RunError;
-use crate::run::{self, Program};
-use crate::sandbox::{Limits, Sandbox};
+use crate::run::{self, Program, RunSetup};
+use crate::rust_build::RustBuilder;
+use crate::sandbox::{Limits, Sandbox, SkillComponent};
 use crate::task::Task;
 use transcript::{Event, PromptKind, Transcript, TranscriptError};
 
@@ -33,6 +34,8 @@ pub struct LoopSettings {
     pub out_dir: PathBuf,
     pub resume: bool,
     pub limits: Limits,
+    /// Skills the programs may call; their functions join the first prompt.
+    pub skills: Vec<SkillComponent>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +50,8 @@ pub enum LoopError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("the program could not be run: {0}")]
     Run(#[from] RunError),
+    #[error("the skills could not be read: {0}")]
+    Skills(#[from] crate::sandbox::SandboxError),
     #[error("{0}")]
     Resume(String),
 }
@@ -59,7 +64,7 @@ pub struct LoopOutcome {
     pub accepted: bool,
     /// The last round that ran.
     pub rounds: u32,
-    /// The round whose program is the result (`final.py`), if any produced one.
+    /// The round whose program is the result (`final.py` or `final.rs`), if any produced one.
     pub final_round: Option<u32>,
     /// Working time of the first program that met the task, and of the final one.
     pub working_time_before_s: Option<f64>,
@@ -110,7 +115,10 @@ impl<'a> FeedbackLoop<'a> {
         loop {
             let round = state.next_round;
             let (kind, prompt) = match &state.last {
-                None => (PromptKind::Initial, prompt::initial(self.task, &self.settings.options)?),
+                None => {
+                    let skills = run::skill_docs(self.sandbox, &self.settings.skills, self.task)?;
+                    (PromptKind::Initial, prompt::initial(self.task, &self.settings.options, &skills)?)
+                }
                 Some((code, findings)) => (
                     PromptKind::Feedback,
                     prompt::feedback(self.task, &self.settings.options, round, code, findings, guidance.as_deref())?,
@@ -160,8 +168,8 @@ impl<'a> FeedbackLoop<'a> {
         let met = best.is_some();
         let final_round = best.map(|(round, _)| round).or(accepted);
         if let Some(round) = final_round {
-            let from = self.round_dir(round).join("program.py");
-            let to = self.settings.out_dir.join("final.py");
+            let from = self.round_dir(round).join(self.program_file());
+            let to = self.settings.out_dir.join(format!("final.{}", self.settings.options.language.extension()));
             std::fs::copy(&from, &to).map_err(|source| self.io(&to, source))?;
         }
         self.transcript.append(&Event::End { met, rounds, final_round })?;
@@ -177,6 +185,11 @@ impl<'a> FeedbackLoop<'a> {
 
     fn io(&self, path: &Path, source: std::io::Error) -> LoopError {
         LoopError::Io { path: path.to_path_buf(), source }
+    }
+
+    /// The name of a round's program file: `program.py` or `program.rs`.
+    fn program_file(&self) -> String {
+        format!("program.{}", self.settings.options.language.extension())
     }
 
     fn round_dir(&self, round: u32) -> PathBuf {
@@ -245,7 +258,7 @@ impl<'a> FeedbackLoop<'a> {
             return Ok(LoopState { next_round: 0, last: None, finished: None });
         };
         let dir = self.round_dir(round);
-        let code = std::fs::read_to_string(dir.join("program.py")).unwrap_or_default();
+        let code = std::fs::read_to_string(dir.join(self.program_file())).unwrap_or_default();
         let report_path = dir.join("report.json");
         let text = std::fs::read_to_string(&report_path).map_err(|source| self.io(&report_path, source))?;
         let findings: Findings =
@@ -280,12 +293,21 @@ impl<'a> FeedbackLoop<'a> {
         self.write(&dir.join("reply.md"), &reply.text)?;
         self.transcript.append(&Event::Reply { round, text: reply.text.clone(), cached: reply.cached })?;
         self.conversation.messages.push(Message { role: Role::Assistant, content: reply.text.clone() });
-        let code = code::extract(&reply.text);
+        let language = self.settings.options.language;
+        let code = code::extract(&reply.text, language);
         let report = match &code {
             Some(code) => {
-                self.write(&dir.join("program.py"), code)?;
-                let program = Program::python(format!("round-{round}.py"), code.clone());
-                let run = run::run(self.sandbox, self.task.clone(), program, self.settings.limits.clone())?;
+                self.write(&dir.join(self.program_file()), code)?;
+                let path = PathBuf::from(format!("round-{round}.{}", language.extension()));
+                let program = Program { path, code: run::Code::for_language(language, code.clone()) };
+                let rust = RustBuilder::new(self.sandbox.rust_dir());
+                let setup = RunSetup {
+                    sandbox: self.sandbox,
+                    skills: &self.settings.skills,
+                    rust: &rust,
+                    limits: self.settings.limits.clone(),
+                };
+                let run = run::run_with(&setup, self.task.clone(), program)?;
                 serde_json::to_value(run.report()).unwrap_or(Value::Null)
             }
             None => no_code_report(self.task),

@@ -1,11 +1,13 @@
 //! Taking the program out of an LLM's reply: the fenced code blocks.
 
-/// The program in `reply`: its first ```python block, else its first untagged block.
-/// None when the reply holds no fenced block at all.
-pub fn extract(reply: &str) -> Option<String> {
+use crate::prompt::Language;
+
+/// The program in `reply`: its first block tagged with `language` (```python, ```rust),
+/// else its first untagged block. None when the reply holds no such block.
+pub fn extract(reply: &str, language: Language) -> Option<String> {
     let blocks = fenced_blocks(reply);
-    let python = blocks.iter().find(|(lang, _)| matches!(lang.as_str(), "python" | "py" | "python3"));
-    python.or_else(|| blocks.iter().find(|(lang, _)| lang.is_empty())).map(|(_, code)| code.clone())
+    let tagged = blocks.iter().find(|(tag, _)| language.fence_tags().contains(&tag.as_str()));
+    tagged.or_else(|| blocks.iter().find(|(tag, _)| tag.is_empty())).map(|(_, code)| code.clone())
 }
 
 /// Every fenced block as (language tag, body). An unclosed last block runs to the end.
@@ -33,7 +35,18 @@ fn fenced_blocks(text: &str) -> Vec<(String, String)> {
 
 #[cfg(test)]
 mod tests {
-    use super::extract;
+    use super::extract as extract_in;
+    use crate::prompt::Language;
+
+    fn extract(reply: &str) -> Option<String> {
+        extract_in(reply, Language::Python)
+    }
+
+    #[test]
+    fn a_rust_reply_gives_its_rust_block() {
+        let reply = "```python\nnot this\n```\n```rust\npub fn run() {}\n```";
+        assert_eq!(extract_in(reply, Language::Rust).as_deref(), Some("pub fn run() {}\n"));
+    }
 
     #[test]
     fn the_python_block_is_taken_even_after_another() {

@@ -42,6 +42,45 @@ impl Method {
     }
 }
 
+/// What the LLM writes the program in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Language {
+    /// A Python script, run by the interpreter component.
+    #[default]
+    Python,
+    /// The guest template's `src/program.rs`, built to a component.
+    Rust,
+}
+
+impl Language {
+    /// The file extension of a program, which also tells mortar how to run it.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Language::Python => "py",
+            Language::Rust => "rs",
+        }
+    }
+
+    /// The tags a fenced code block of this language carries.
+    pub fn fence_tags(self) -> &'static [&'static str] {
+        match self {
+            Language::Python => &["python", "py", "python3"],
+            Language::Rust => &["rust", "rs"],
+        }
+    }
+}
+
+/// One function of a loaded skill, as the prompt shows it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SkillDoc {
+    pub skill: String,
+    /// The Python call with its parameters, e.g. `lay_course(pieces, first_order, safe_distance)`.
+    pub signature: String,
+    /// The function's doc, with its parameters' descriptions.
+    pub doc: String,
+}
+
 /// The method and its ablations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PromptOptions {
@@ -54,6 +93,9 @@ pub struct PromptOptions {
     /// the primitive level too.
     #[serde(default)]
     pub low_level: bool,
+    /// The program's language.
+    #[serde(default)]
+    pub language: Language,
 }
 
 /// One prompt: the system message (role and output format) and the user message.
@@ -103,6 +145,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("feedback", include_str!("../../../prompts/feedback.j2")),
     ("performance", include_str!("../../../prompts/performance.j2")),
     ("low_level", include_str!("../../../prompts/low_level.j2")),
+    ("skills", include_str!("../../../prompts/skills.j2")),
 ];
 
 /// Renders template `name` with `context`.
@@ -118,7 +161,7 @@ fn render(name: &'static str, context: &serde_json::Value) -> Result<String, Pro
 }
 
 /// The task, robot and scene as the templates see them.
-fn task_context(task: &Task, options: &PromptOptions) -> serde_json::Value {
+fn task_context(task: &Task, options: &PromptOptions, skills: &[SkillDoc]) -> serde_json::Value {
     let file = &task.file;
     let robot = &task.robot;
     let tool = match robot.tool.kind {
@@ -149,6 +192,9 @@ fn task_context(task: &Task, options: &PromptOptions) -> serde_json::Value {
         "effector_functions": api_library::action_level().into_iter().filter(|f| f.interface == "effector" || f.interface == "mobility").collect::<Vec<_>>(),
         "limits": robot_limits(task),
         "coa": options.coa,
+        "language": options.language,
+        // Only interpreted programs call skills (the program world does not import them).
+        "skills": if options.language == Language::Python { skills } else { &[] },
     })
 }
 
@@ -156,10 +202,11 @@ fn system(context: &serde_json::Value) -> Result<String, PromptError> {
     render("system", context)
 }
 
-/// The first prompt of a task for the chosen method. With HRCPG's low-level part, the
-/// LLM also writes the action functions on the primitive level.
-pub fn initial(task: &Task, options: &PromptOptions) -> Result<Prompt, PromptError> {
-    let context = task_context(task, options);
+/// The first prompt of a task for the chosen method, with the functions of the loaded
+/// skills beside the API library. With HRCPG's low-level part, the LLM also writes the
+/// action functions on the primitive level.
+pub fn initial(task: &Task, options: &PromptOptions, skills: &[SkillDoc]) -> Result<Prompt, PromptError> {
+    let context = task_context(task, options, skills);
     let mut user = render(options.method.template(), &context)?;
     if options.low_level {
         user.push_str("\n\n");
@@ -171,7 +218,7 @@ pub fn initial(task: &Task, options: &PromptOptions) -> Result<Prompt, PromptErr
 /// HRCPG's low-level part alone: the primitive-level API, the robot's initial state and
 /// limits, and the action functions to implement.
 pub fn low_level(task: &Task, options: &PromptOptions) -> Result<Prompt, PromptError> {
-    let context = task_context(task, options);
+    let context = task_context(task, options, &[]);
     Ok(Prompt { system: system(&context)?, user: render("low_level", &context)? })
 }
 
@@ -215,7 +262,7 @@ pub fn feedback(
     findings: &Findings,
     guidance: Option<&str>,
 ) -> Result<Prompt, PromptError> {
-    let mut context = task_context(task, options);
+    let mut context = task_context(task, options, &[]);
     let unmet: Vec<&FindingCondition> = findings.conditions.iter().filter(|c| !c.met).collect();
     context["round"] = json!(round);
     context["code"] = json!(code);
@@ -235,7 +282,7 @@ pub fn performance(
     code: &str,
     findings: &Findings,
 ) -> Result<Prompt, PromptError> {
-    let mut context = task_context(task, options);
+    let mut context = task_context(task, options, &[]);
     context["code"] = json!(code);
     context["working_time_s"] = json!(findings.working_time_s);
     context["energy_kj"] = json!(findings.energy_j / 1000.0);

@@ -39,6 +39,23 @@ struct Span {
     file_name: String,
     line_start: u32,
     is_primary: bool,
+    /// For a span inside a macro's expansion: where the macro was called.
+    expansion: Option<Box<Expansion>>,
+}
+
+#[derive(Deserialize)]
+struct Expansion {
+    span: Span,
+}
+
+impl Span {
+    /// The line in `program` of this span, or of the macro call it was expanded from.
+    fn line_in(&self, program: &str) -> Option<u32> {
+        if self.file_name == program {
+            return Some(self.line_start);
+        }
+        self.expansion.as_ref().and_then(|expansion| expansion.span.line_in(program))
+    }
 }
 
 /// The errors among cargo's JSON lines, in the order the compiler gave them; `program`
@@ -51,7 +68,8 @@ pub fn errors(cargo_json: &str, program: &str) -> Vec<CompileError> {
         .filter_map(|m| m.message)
         .filter(|d| d.level == "error" && !d.message.starts_with("aborting due to"))
         .map(|d| {
-            let line = d.spans.iter().find(|s| s.is_primary && s.file_name == program).map(|s| s.line_start);
+            let primary = d.spans.iter().filter(|s| s.is_primary).find_map(|s| s.line_in(program));
+            let line = primary.or_else(|| d.spans.iter().find_map(|s| s.line_in(program)));
             let message = match &d.code {
                 Some(code) => format!("{}: {}", code.code, d.message),
                 None => d.message.clone(),
@@ -64,6 +82,12 @@ pub fn errors(cargo_json: &str, program: &str) -> Vec<CompileError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_error_inside_a_macro_gets_the_line_of_the_macro_call() {
+        let json = r#"{"reason":"compiler-message","message":{"message":"mismatched types","level":"error","code":{"code":"E0308"},"spans":[{"file_name":"/rustc/abc/library/alloc/src/macros.rs","line_start":120,"is_primary":true,"expansion":{"span":{"file_name":"src/program.rs","line_start":11,"is_primary":false,"expansion":null}}}],"rendered":"error"}}"#;
+        assert_eq!(errors(json, "src/program.rs")[0].line, Some(11));
+    }
 
     #[test]
     fn an_error_gets_its_code_and_the_line_in_the_program() {

@@ -268,6 +268,19 @@ impl Sandbox {
         })
     }
 
+    /// The functions `skills` offer, read from instances made against `session` (which
+    /// they must not act on).
+    pub fn skill_functions(
+        &self,
+        skills: &[SkillComponent],
+        session: Session,
+        limits: &Limits,
+    ) -> Result<Vec<bindings::mortar::robot::skills::SkillFunction>, SandboxError> {
+        let session = SharedSession::new(session);
+        let set = SkillSet::start(skills, &session, limits, |api| self.new_store(api, limits), &robot_functions())?;
+        Ok(set.functions())
+    }
+
     /// A store with fuel, memory limiter and deadline set.
     fn new_store(&self, api: ApiHost, limits: &Limits) -> Store<SessionState> {
         let clock = api.session().lock().clock().clone();

@@ -25,6 +25,12 @@ pub struct SkillComponent {
     pub(super) pre: InstancePre<SessionState>,
 }
 
+impl std::fmt::Debug for SkillComponent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SkillComponent").field("name", &self.name).finish_non_exhaustive()
+    }
+}
+
 impl SkillComponent {
     /// The skill's name for a file: its stem, which must be a plain identifier.
     pub fn name_for(path: &Path) -> Result<String, String> {
