@@ -251,7 +251,11 @@ fn a_component_without_run_is_not_a_program() {
     let rust = rust_builder("unused-builder-not-a-program");
     let setup = RunSetup { sandbox: sandbox(), skills: &[], rust: &rust, limits: Limits::default() };
     let error = run::run_with(&setup, brick_wall(), component("skill.wasm", skill)).err().unwrap();
-    assert!(matches!(error, RunError::Sandbox(SandboxError::NotAProgram { .. })), "{error}");
+    assert!(matches!(error, RunError::Sandbox(SandboxError::MissingExports { .. })), "{error}");
+    assert!(error.to_string().contains("lacks the export run (it exports functions, call)"), "{error}");
+    // And a program is not a skill.
+    let error = sandbox().load_skill("wall", &template_program()).err().unwrap();
+    assert!(error.to_string().contains("lacks the export functions, call (it exports run)"), "{error}");
 }
 
 #[test]

@@ -178,6 +178,7 @@ fn run_error_message(program: &std::path::Path, error: &RunError) -> String {
             SandboxError::Compile { .. }
             | SandboxError::RefusedImports { .. }
             | SandboxError::NotAProgram { .. }
+            | SandboxError::MissingExports { .. }
             | SandboxError::Link { .. },
         ) => format!("{}: {error}", program.display()),
         RunError::Sandbox(_) => format!("internal: {error}"),

@@ -40,6 +40,16 @@ pub fn is_granted(name: &str) -> bool {
     GRANTED_WASI.contains(&unversioned)
 }
 
+/// The functions the component exports at its top level (a world's own exports).
+pub fn exported_functions(engine: &Engine, component: &Component) -> Vec<String> {
+    component
+        .component_type()
+        .exports(engine)
+        .filter(|(_, item)| matches!(item.ty, wasmtime::component::types::ComponentItem::ComponentFunc(_)))
+        .map(|(name, _)| name.to_owned())
+        .collect()
+}
+
 /// The component's imports that are not granted, in the order it declares them.
 pub fn refused_imports(engine: &Engine, component: &Component) -> Vec<String> {
     component

@@ -46,6 +46,10 @@ pub enum SandboxError {
     Link { what: String, message: String },
     #[error("the {what} component is not a mortar program: {message}")]
     NotAProgram { what: String, message: String },
+    #[error(
+        "the {what} component is not built for the `{world}` world: it lacks the export {missing} (it exports {exported})"
+    )]
+    MissingExports { what: String, world: String, missing: String, exported: String },
     #[error("the skill '{skill}' cannot be used: {message}")]
     Skill { skill: String, message: String },
     #[error("internal: the robot session is still shared after the run")]
@@ -181,6 +185,7 @@ impl Sandbox {
     /// Compiles, checks and prepares a component of the `program` world.
     pub fn load_program(&self, what: &str, wasm: &[u8]) -> Result<ProgramComponent, SandboxError> {
         let (component, source) = self.load_component(what, wasm)?;
+        self.require_exports(&component, what, &["run"], "program")?;
         let pre = self
             .linker
             .instantiate_pre(&component)
@@ -193,11 +198,33 @@ impl Sandbox {
     pub fn load_skill(&self, name: &str, wasm: &[u8]) -> Result<SkillComponent, SandboxError> {
         let what = format!("skill '{name}'");
         let (component, _) = self.load_component(&what, wasm)?;
+        self.require_exports(&component, &what, &["functions", "call"], "skill")?;
         let pre = self
             .linker
             .instantiate_pre(&component)
             .map_err(|e| SandboxError::Link { what: what.clone(), message: format!("{e:#}") })?;
         Ok(SkillComponent { name: name.to_owned(), pre })
+    }
+
+    /// Checks that `component` exports the functions of `world`, before anything runs.
+    fn require_exports(
+        &self,
+        component: &Component,
+        what: &str,
+        names: &[&str],
+        world: &str,
+    ) -> Result<(), SandboxError> {
+        let exported = imports::exported_functions(&self.engine, component);
+        let missing: Vec<&str> = names.iter().copied().filter(|name| !exported.iter().any(|e| e == name)).collect();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(SandboxError::MissingExports {
+            what: what.to_owned(),
+            world: world.to_owned(),
+            missing: missing.join(", "),
+            exported: if exported.is_empty() { "nothing".to_owned() } else { exported.join(", ") },
+        })
     }
 
     /// Runs `guest` against `session`, with `skills` callable, under `limits`. Only a
