@@ -134,7 +134,12 @@ fn a_missing_or_foreign_program_file_exits_2() {
     let dir = scratch("foreign");
     let output = mortar(&["run", &smoke_task(), "--program", &write(&dir, "prog.js", "1")]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(stderr(&output).contains("prog.js: mortar runs Python (.py), Rust (.rs) and component (.wasm) programs; got .js"), "{}", stderr(&output));
+    assert!(
+        stderr(&output)
+            .contains("prog.js: mortar runs Python (.py), Rust (.rs) and component (.wasm) programs; got .js"),
+        "{}",
+        stderr(&output)
+    );
 }
 
 #[test]

@@ -83,6 +83,18 @@ fn a_python_program_calling_the_course_skill_completes_task_1_with_the_skill_in_
     assert!(by_skill.iter().all(|e| e["skill"] == "course_skill" && e["line"] == 3), "{:#}", by_skill[0]);
     assert_eq!(by_program.len(), 1);
     assert_eq!((by_program[0]["action"].as_str(), by_program[0]["line"].as_u64()), (Some("go_home"), Some(5)));
+    let usage = &report["skills"][0];
+    assert_eq!((usage["skill"].as_str(), usage["calls"].as_u64()), (Some("course_skill"), Some(4)));
+    assert!(usage["fuel_consumed"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn a_run_with_a_skill_gives_the_same_report_every_time() {
+    let skill = load_skill(&course_skill(&scratch("course-skill-determinism")));
+    let program = || Program::python("courses.py", COURSES_PROGRAM);
+    let first = run_on_brick_wall(program(), std::slice::from_ref(&skill), Limits::default());
+    let second = run_on_brick_wall(program(), &[skill], Limits::default());
+    assert_eq!(common::without_timing(first), common::without_timing(second));
 }
 
 #[test]
@@ -165,6 +177,10 @@ spin(3)
     assert_eq!(lines.len(), 2, "{output}");
     assert!(lines[0].starts_with("spin: the skill 'spinning' ran out of fuel"), "{output}");
     assert!(lines[1].contains("the skill 'spinning' is stopped"), "{output}");
+    let usage = &report["skills"][0];
+    assert_eq!(usage["calls"], 3);
+    assert!(usage["fuel_consumed"].as_u64().unwrap() >= 50_000_000);
+    assert!(usage["stopped"].as_str().unwrap().contains("ran out of fuel"), "{usage:#}");
     // The program itself went on: its go_home ran, then the uncaught call failed it.
     assert_eq!(report["trace"].as_array().unwrap().len(), 1);
     assert_eq!(report["termination"]["kind"], "runtime");

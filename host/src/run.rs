@@ -109,6 +109,7 @@ impl Run {
                 limits: &self.limits,
                 output: &session.output.text,
                 output_dropped_bytes: session.output.dropped_bytes,
+                skills: &self.outcome.skills,
             },
             timing: Timing { sandbox: self.outcome.timing.clone(), total_ms: self.total_ms },
         })
@@ -195,6 +196,7 @@ fn not_built(session: Session, failure: crate::sandbox::ScriptFailure) -> RunOut
         ended: Ended::ScriptFailed(failure),
         fuel_consumed: 0,
         session,
+        skills: Vec::new(),
         timing: SandboxTiming { component_source: CacheSource::Memory, load_ms: 0.0, instantiate_ms: 0.0, run_ms: 0.0 },
     }
 }

@@ -19,7 +19,7 @@ use crate::cell::Cell;
 use crate::cell::trace::CallSite;
 use crate::geometry::{Pose, Position};
 use crate::sandbox::bindings::mortar::robot::{script, types as wit};
-use crate::sandbox::skill::SkillSet;
+use crate::sandbox::skill::{SkillSet, SkillUsage};
 use crate::sandbox::trap::HostCallLimitExceeded;
 use crate::sandbox::wasi::SimulationClock;
 
@@ -119,10 +119,12 @@ impl ApiHost {
         self.next_line = line;
     }
 
-    /// Drops the skills' instances, so that the session is no longer shared.
-    pub fn into_session(self) -> Option<Session> {
+    /// The session and what the skills used, once the skills' instances are dropped
+    /// (then the session is no longer shared).
+    pub fn into_session(self) -> Option<(Session, Vec<SkillUsage>)> {
+        let usage = self.skills.usage();
         drop(self.skills);
-        self.session.into_inner()
+        self.session.into_inner().map(|session| (session, usage))
     }
 
     /// Performs an action for this guest. A program's line is used once; a skill's

@@ -42,6 +42,10 @@ pub fn render(report: &Report<'_>, report_file: Option<&Path>) -> String {
         report.trace.len(),
         report.usage.fuel_consumed
     );
+    for skill in report.usage.skills {
+        let stopped = skill.stopped.as_deref().map(|why| format!(" · stopped: {why}")).unwrap_or_default();
+        let _ = writeln!(out, "skill {}: {} calls · {} fuel{stopped}", skill.skill, skill.calls, skill.fuel_consumed);
+    }
     if !report.usage.output.is_empty() {
         let _ = writeln!(out, "output:");
         for line in report.usage.output.lines() {

@@ -8,6 +8,7 @@ use serde::Serialize;
 use crate::action::ActionError;
 use crate::cell::Cell;
 use crate::cell::trace::TraceRecord;
+use crate::sandbox::SkillUsage;
 use crate::sandbox::{Ended, FailureKind, Limits, SandboxTiming, ScriptFailure, TrapReport};
 use crate::task::{ConditionCategory, Task, evaluate};
 
@@ -95,6 +96,9 @@ pub struct Usage<'a> {
     pub limits: &'a Limits,
     pub output: &'a str,
     pub output_dropped_bytes: u64,
+    /// What each skill used (absent from the report when the run loaded none).
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    pub skills: &'a [SkillUsage],
 }
 
 impl Report<'_> {

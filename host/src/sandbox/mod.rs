@@ -23,8 +23,8 @@ use crate::api::{ApiHost, Session, SharedSession};
 pub use cache::CacheSource;
 pub use limits::Limits;
 pub use python::{FailureKind, ScriptFailure};
-pub use skill::SkillComponent;
 use skill::SkillSet;
+pub use skill::{SkillComponent, SkillUsage};
 pub use trap::{TrapKind, TrapReport};
 
 /// The Python interpreter component, built from guests/python by build.rs.
@@ -95,6 +95,8 @@ pub struct RunOutcome {
     pub ended: Ended,
     pub fuel_consumed: u64,
     pub session: Session,
+    /// What each skill used.
+    pub skills: Vec<SkillUsage>,
     pub timing: SandboxTiming,
 }
 
@@ -286,11 +288,12 @@ impl Sandbox {
             }
         };
         let fuel_consumed = limits.fuel.saturating_sub(store.get_fuel().unwrap_or(0));
-        let session = store.into_data().api.into_session().ok_or(SandboxError::SessionShared)?;
+        let (session, skills) = store.into_data().api.into_session().ok_or(SandboxError::SessionShared)?;
         Ok(RunOutcome {
             ended,
             fuel_consumed,
             session,
+            skills,
             timing: SandboxTiming { component_source, load_ms, instantiate_ms, run_ms },
         })
     }

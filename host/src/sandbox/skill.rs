@@ -7,6 +7,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
+use serde::Serialize;
 use wasmtime::Store;
 use wasmtime::component::{InstancePre, TypedFunc};
 
@@ -53,8 +54,22 @@ struct SkillInstance {
     call: CallFunc,
     functions: Vec<FunctionInfo>,
     limits: Limits,
+    calls: u64,
     /// Why the skill was stopped, once a limit or a fault stopped it.
     stopped: Option<String>,
+}
+
+/// What one skill used in a run, for the report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SkillUsage {
+    pub skill: String,
+    /// Calls of its functions by the program.
+    pub calls: u64,
+    /// Fuel its instance used, out of its own budget (the run's fuel limit).
+    pub fuel_consumed: u64,
+    /// Why it was stopped, if a limit or a fault stopped it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
 }
 
 /// The skills a run's program may call, instantiated.
@@ -95,6 +110,19 @@ impl SkillSet {
             set.skills.push(instance);
         }
         Ok(set)
+    }
+
+    /// What each skill used so far, in load order.
+    pub fn usage(&self) -> Vec<SkillUsage> {
+        self.skills
+            .iter()
+            .map(|skill| SkillUsage {
+                skill: skill.name.clone(),
+                calls: skill.calls,
+                fuel_consumed: skill.limits.fuel.saturating_sub(skill.store.get_fuel().unwrap_or(0)),
+                stopped: skill.stopped.clone(),
+            })
+            .collect()
     }
 
     /// Every function of every skill, in load order.
@@ -153,10 +181,11 @@ impl SkillInstance {
         if calls_made > 0 {
             return Err(fail("`functions` called the robot; it must only describe the skill".to_owned()));
         }
-        Ok(Self { name: skill.name.clone(), store, call, functions, limits: limits.clone(), stopped: None })
+        Ok(Self { name: skill.name.clone(), store, call, functions, limits: limits.clone(), calls: 0, stopped: None })
     }
 
     fn call(&mut self, function: &str, args: Vec<Value>, line: Option<u32>) -> wasmtime::Result<Result<Value, String>> {
+        self.calls += 1;
         if let Some(reason) = &self.stopped {
             return Ok(Err(format!("the skill '{}' is stopped: {reason}", self.name)));
         }
