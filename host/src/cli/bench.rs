@@ -8,7 +8,8 @@ use clap::Args;
 
 use super::{EXIT_FAILED, bad_input};
 use crate::run::RunError;
-use crate::run::{self, Program, Run};
+use crate::run::{self, Program, Run, RunSetup};
+use crate::rust_build::RustBuilder;
 use crate::sandbox::{Limits, Sandbox};
 use crate::task::Task;
 
@@ -21,6 +22,12 @@ pub struct BenchArgs {
     /// settle, metrics).
     #[arg(long, default_value = "tasks/01-brick-wall.toml")]
     end_to_end: PathBuf,
+    /// The program timed end to end (.py, .rs or .wasm) instead of the task's reference.
+    #[arg(long)]
+    program: Option<PathBuf>,
+    /// A skill the end-to-end program may call; repeatable.
+    #[arg(long = "skill", value_name = "SKILL.wasm")]
+    skills: Vec<PathBuf>,
     /// Repetitions of each measurement.
     #[arg(long, default_value_t = 50)]
     iterations: usize,
@@ -38,12 +45,23 @@ pub fn run(args: &BenchArgs) -> ExitCode {
         Ok(task) => task,
         Err(error) => return bad_input(error),
     };
-    let reference = match Program::load(&end_to_end.reference_program()) {
+    let program_path = args.program.clone().unwrap_or_else(|| end_to_end.reference_program());
+    let program = match Program::load(&program_path) {
         Ok(program) => program,
         Err(error) => return bad_input(error),
     };
+    let sandbox = match Sandbox::new(Sandbox::default_cache_dir()) {
+        Ok(sandbox) => sandbox,
+        Err(error) => return bad_input(format!("internal: {error}")),
+    };
+    let skills = match super::load_skills(&sandbox, &args.skills) {
+        Ok(skills) => skills,
+        Err(message) => return bad_input(message),
+    };
+    let rust = RustBuilder::new(sandbox.rust_dir());
+    let setup = RunSetup { sandbox: &sandbox, skills: &skills, rust: &rust, limits: Limits::default() };
     match measure(&task, args.iterations.max(1)).and_then(|mut lines| {
-        lines.extend(measure_end_to_end(&end_to_end, &reference, args.iterations.max(1))?);
+        lines.extend(measure_end_to_end(&setup, &end_to_end, &program, args.iterations.max(1))?);
         Ok(lines)
     }) {
         Ok(lines) => {
@@ -106,12 +124,17 @@ fn measure(task: &Task, iterations: usize) -> Result<Vec<String>, RunError> {
     Ok(lines)
 }
 
-/// A task's reference program, end to end, in one process with a warm sandbox.
-fn measure_end_to_end(task: &Task, program: &Program, iterations: usize) -> Result<Vec<String>, RunError> {
-    let sandbox = Sandbox::new(Sandbox::default_cache_dir())?;
+/// A task's program, end to end, in one process with a warm sandbox (a Rust program is
+/// built, or read from the cache, before the first timed run).
+fn measure_end_to_end(
+    setup: &RunSetup<'_>,
+    task: &Task,
+    program: &Program,
+    iterations: usize,
+) -> Result<Vec<String>, RunError> {
     let once = || {
         let started = std::time::Instant::now();
-        let run = run::run(&sandbox, task.clone(), program.clone(), Limits::default())?;
+        let run = run::run_with(setup, task.clone(), program.clone())?;
         let report = run.report();
         let met = report.task_met();
         let simulated = report.working_time_s;
@@ -121,8 +144,9 @@ fn measure_end_to_end(task: &Task, program: &Program, iterations: usize) -> Resu
     let wall = repeat(iterations, || once().map(|(ms, _, _)| ms))?;
     let ratio = simulated * 1000.0 / median(&wall);
     Ok(vec![format!(
-        "{} end to end (instantiate, run, physics, settle, metrics; task met: {met}): {}; {simulated:.1} s simulated, {ratio:.0}× faster than real time",
+        "{} with {} end to end (instantiate, run, physics, settle, metrics; task met: {met}): {}; {simulated:.1} s simulated, {ratio:.0}× faster than real time",
         task.file.id,
+        program.path.display(),
         describe_ms(&wall)
     )])
 }
