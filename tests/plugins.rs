@@ -291,6 +291,48 @@ fn a_rust_program_with_a_type_error_is_a_syntax_error_with_its_line() {
 }
 
 #[test]
+fn a_rust_program_that_opens_a_file_fails_in_the_report_naming_the_import() {
+    let source = "use crate::Failure;\n\npub fn run() -> Result<(), Failure> {\n    let text = std::fs::read_to_string(\"/etc/passwd\").map_err(|e| e.to_string())?;\n    crate::print(&text);\n    Ok(())\n}\n";
+    let builder = rust_builder("opens-a-file");
+    let setup = RunSetup { sandbox: sandbox(), skills: &[], rust: &builder, limits: Limits::default() };
+    let program = Program { path: PathBuf::from("snoop.rs"), code: Code::Rust(source.to_owned()) };
+    let report = report_json(&run::run_with(&setup, brick_wall(), program).unwrap());
+    assert_eq!(report["termination"]["kind"], "runtime", "{report:#}");
+    assert!(report["termination"]["message"].as_str().unwrap().contains("wasi:filesystem/"), "{report:#}");
+    assert_eq!(report["output"], "");
+}
+
+#[test]
+fn a_rust_build_past_its_time_limit_is_stopped() {
+    let builder = rust_builder("time-limit");
+    // Built once with the default limit, so that only the program is left to compile.
+    builder.build("pub fn run() -> Result<(), crate::Failure> {\n    Ok(())\n}\n").unwrap();
+    let slow = builder.clone().with_timeout(std::time::Duration::from_millis(1));
+    let Err(BuildError::Program(failure)) =
+        slow.build("pub fn run() -> Result<(), crate::Failure> {\n    Err(\"no\".into())\n}\n")
+    else {
+        panic!("a 1 ms build cannot finish")
+    };
+    assert!(failure.message.contains("passed its time limit"), "{}", failure.message);
+}
+
+#[test]
+fn the_template_s_wit_is_a_copy_of_ours() {
+    let ours = root().join("wit");
+    let copy = root().join("guest-template/wit");
+    let names = |dir: &Path| {
+        let mut names: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names(&ours), names(&copy));
+    for name in names(&ours) {
+        let (a, b) = (std::fs::read(ours.join(&name)).unwrap(), std::fs::read(copy.join(&name)).unwrap());
+        assert!(a == b, "guest-template/wit/{name:?} differs from wit/; copy it: cp wit/*.wit guest-template/wit/");
+    }
+}
+
+#[test]
 fn building_the_same_rust_source_twice_compiles_once() {
     let source = std::fs::read_to_string(root().join("guest-template/src/program.rs")).unwrap();
     let builder = rust_builder("build-twice");
@@ -307,7 +349,7 @@ fn building_the_same_rust_source_twice_compiles_once() {
 }
 
 #[test]
-fn the_cli_runs_rust_programs_and_skills_and_names_a_bad_skill_file() {
+fn the_cli_runs_a_program_with_a_skill_and_names_a_bad_skill_file() {
     let dir = scratch("cli");
     let skill = course_skill(&dir);
     let program = dir.join("courses.py");

@@ -10,7 +10,8 @@ use crate::metrics::{Report, RunFacts, Timing, Usage, build_report};
 use crate::prompt::{Language, SkillDoc};
 use crate::rust_build::{BuildError, RustBuilder};
 use crate::sandbox::{
-    CacheSource, Ended, Guest, Limits, RunOutcome, Sandbox, SandboxError, SandboxTiming, SkillComponent,
+    CacheSource, Ended, FailureKind, Guest, Limits, ProgramComponent, RunOutcome, Sandbox, SandboxError, SandboxTiming,
+    ScriptFailure, SkillComponent,
 };
 use crate::task::Task;
 
@@ -173,11 +174,17 @@ pub fn run_with(setup: &RunSetup<'_>, task: Task, program: Program) -> Result<Ru
             setup.sandbox.run(guest, session, setup.skills, &setup.limits)?
         }
         Code::Rust(source) => match setup.rust.build(source) {
-            Ok(built) => run_component(setup, &filename, &built.wasm, session)?,
+            // The source is the program's author's (an LLM's): a capability it may not
+            // have is its error, in the report, not bad input.
+            Ok(built) => match setup.sandbox.load_program(&filename, &built.wasm) {
+                Ok(component) => run_component(setup, &component, session)?,
+                Err(SandboxError::RefusedImports { imports, .. }) => not_built(session, refused_capability(&imports)),
+                Err(other) => return Err(other.into()),
+            },
             Err(BuildError::Program(failure)) => not_built(session, failure),
             Err(BuildError::Setup(message)) => return Err(RunError::Build { path: program.path.clone(), message }),
         },
-        Code::Component(wasm) => run_component(setup, &filename, wasm, session)?,
+        Code::Component(wasm) => run_component(setup, &setup.sandbox.load_program(&filename, wasm)?, session)?,
     };
     let mut outcome = outcome;
     outcome.session.cell.finish();
@@ -185,13 +192,22 @@ pub fn run_with(setup: &RunSetup<'_>, task: Task, program: Program) -> Result<Ru
     Ok(Run { task, program, limits: setup.limits.clone(), outcome, total_ms })
 }
 
-fn run_component(setup: &RunSetup<'_>, filename: &str, wasm: &[u8], session: Session) -> Result<RunOutcome, RunError> {
-    let component = setup.sandbox.load_program(filename, wasm)?;
-    Ok(setup.sandbox.run(Guest::Component(&component), session, setup.skills, &setup.limits)?)
+fn run_component(setup: &RunSetup<'_>, component: &ProgramComponent, session: Session) -> Result<RunOutcome, RunError> {
+    Ok(setup.sandbox.run(Guest::Component(component), session, setup.skills, &setup.limits)?)
 }
 
-/// The outcome of a program that did not build: it ended before it started.
-fn not_built(session: Session, failure: crate::sandbox::ScriptFailure) -> RunOutcome {
+/// A Rust program whose component imports what mortar does not grant (`std::fs`,
+/// `std::net`, ...): a runtime error of the program, as `open()` is in Python.
+fn refused_capability(imports: &[String]) -> ScriptFailure {
+    let message = format!(
+        "the program uses {}, which robot programs do not have (no file, network or environment access)",
+        imports.join(", ")
+    );
+    ScriptFailure { kind: FailureKind::Runtime, traceback: message.clone(), message, line: None, action_error: None }
+}
+
+/// The outcome of a program that did not build or load: it ended before it started.
+fn not_built(session: Session, failure: ScriptFailure) -> RunOutcome {
     RunOutcome {
         ended: Ended::ScriptFailed(failure),
         fuel_consumed: 0,

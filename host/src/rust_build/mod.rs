@@ -132,8 +132,16 @@ impl RustBuilder {
         }
         if !output.success {
             let errors = diagnostics::errors(&output.stdout, PROGRAM_FILE);
-            let Some(first) = errors.first() else {
-                return Err(BuildError::Setup(format!("cargo failed without a compiler error:\n{}", output.stderr)));
+            // An error of the program points into it; one that does not (no `core` for
+            // the target, a broken toolchain) is the machine's.
+            let Some(first) = errors.iter().find(|e| e.line.is_some()) else {
+                let rendered: Vec<&str> = errors.iter().map(|e| e.rendered.as_str()).collect();
+                return Err(BuildError::Setup(format!(
+                    "cargo failed, not at a line of the program (is the {WASM_TARGET} target installed? \
+                     `rustup target add {WASM_TARGET}`):\n{}{}",
+                    rendered.join("\n"),
+                    output.stderr.trim_end()
+                )));
             };
             let traceback = errors.iter().map(|e| e.rendered.as_str()).collect::<Vec<_>>().join("\n");
             return Err(BuildError::Program(failure(first.message.clone(), first.line, traceback)));
