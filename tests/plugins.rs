@@ -113,7 +113,7 @@ fn a_skill_error_is_a_python_exception_naming_the_skill() {
     let skill = load_skill(&course_skill(&scratch("course-skill-errors")));
     let program = "\
 try:
-    lay_course(['brick_1'], 1, 'high')
+    lay_course(safe_distance='high', pieces=['brick_1'], first_order=1)
 except RuntimeError as error:
     print(error)
 lay_course(['brick_99'], 1, 0.3)

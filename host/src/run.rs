@@ -168,7 +168,7 @@ pub fn run_with(setup: &RunSetup<'_>, task: Task, program: Program) -> Result<Ru
     let started = Instant::now();
     let session = Session::new(Cell::new(&task), setup.limits.max_host_calls, setup.limits.max_output_bytes);
     let filename = program.filename();
-    let outcome = match &program.code {
+    let mut outcome = match &program.code {
         Code::Python(source) => {
             let guest = Guest::Python { source, filename: &filename };
             setup.sandbox.run(guest, session, setup.skills, &setup.limits)?
@@ -186,7 +186,6 @@ pub fn run_with(setup: &RunSetup<'_>, task: Task, program: Program) -> Result<Ru
         },
         Code::Component(wasm) => run_component(setup, &setup.sandbox.load_program(&filename, wasm)?, session)?,
     };
-    let mut outcome = outcome;
     outcome.session.cell.finish();
     let total_ms = started.elapsed().as_secs_f64() * 1000.0;
     Ok(Run { task, program, limits: setup.limits.clone(), outcome, total_ms })
