@@ -10,7 +10,7 @@ use crate::metrics::{Report, RunFacts, Timing, Usage, build_report};
 use crate::prompt::{Language, SkillDoc};
 use crate::rust_build::{BuildError, RustBuilder};
 use crate::sandbox::{
-    CacheSource, Ended, FailureKind, Guest, Limits, ProgramComponent, RunOutcome, Sandbox, SandboxError, SandboxTiming,
+    CacheSource, Ended, Guest, Limits, ProgramComponent, RunOutcome, Sandbox, SandboxError, SandboxTiming,
     ScriptFailure, SkillComponent,
 };
 use crate::task::Task;
@@ -198,11 +198,10 @@ fn run_component(setup: &RunSetup<'_>, component: &ProgramComponent, session: Se
 /// A Rust program whose component imports what mortar does not grant (`std::fs`,
 /// `std::net`, ...): a runtime error of the program, as `open()` is in Python.
 fn refused_capability(imports: &[String]) -> ScriptFailure {
-    let message = format!(
+    ScriptFailure::runtime(format!(
         "the program uses {}, which robot programs do not have (no file, network or environment access)",
         imports.join(", ")
-    );
-    ScriptFailure { kind: FailureKind::Runtime, traceback: message.clone(), message, line: None, action_error: None }
+    ))
 }
 
 /// The outcome of a program that did not build or load: it ended before it started.

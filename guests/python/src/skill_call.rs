@@ -3,9 +3,9 @@
 
 use monty_types::{ExcType, MontyException, MontyObject};
 
-use crate::api;
 use crate::mortar::robot::skill_types::Value;
 use crate::mortar::robot::skills::{self, SkillFunction};
+use crate::{api, convert};
 
 /// The skill functions of this run, read once from the host.
 pub struct Skills {
@@ -75,6 +75,8 @@ fn to_value(value: &MontyObject) -> Option<Value> {
 
 /// A list as `numbers`, `texts` or `number-lists`; an empty list is empty `numbers`.
 fn list_value(items: &[MontyObject]) -> Option<Value> {
+    let number = |item: &MontyObject| convert::number(item, "").ok();
+    let text = |item: &MontyObject| convert::text(item, "").ok();
     if let Some(numbers) = items.iter().map(number).collect::<Option<Vec<f64>>>() {
         return Some(Value::Numbers(numbers));
     }
@@ -91,25 +93,9 @@ fn list_value(items: &[MontyObject]) -> Option<Value> {
         .map(Value::NumberLists)
 }
 
-fn number(value: &MontyObject) -> Option<f64> {
-    match value {
-        MontyObject::Float(number) => Some(*number),
-        #[allow(clippy::cast_precision_loss)]
-        MontyObject::Int(number) => Some(*number as f64),
-        _ => None,
-    }
-}
-
-fn text(value: &MontyObject) -> Option<String> {
-    match value {
-        MontyObject::String(text) => Some(text.clone()),
-        _ => None,
-    }
-}
-
 /// A skill's result as a Python value.
 fn to_python(value: Value) -> MontyObject {
-    let floats = |numbers: Vec<f64>| MontyObject::List(numbers.into_iter().map(MontyObject::Float).collect());
+    let floats = |numbers: Vec<f64>| convert::floats(&numbers);
     match value {
         Value::None => MontyObject::None,
         Value::Flag(flag) => MontyObject::Bool(flag),

@@ -250,8 +250,7 @@ impl Sandbox {
         let load_ms = elapsed_ms(load_started);
 
         let session = SharedSession::new(session);
-        let skill_set =
-            SkillSet::start(skills, &session, limits, |api| self.new_store(api, limits), &robot_functions())?;
+        let skill_set = SkillSet::start(skills, &session, limits, |api| self.new_store(api, limits))?;
         let mut store = self.new_store(ApiHost::for_program(session, skill_set), limits);
         let instantiate_started = Instant::now();
         let instance = pre.instantiate(&mut store);
@@ -271,7 +270,7 @@ impl Sandbox {
                 let run = instance
                     .get_typed_func::<(), (Result<(), String>,)>(&mut store, "run")
                     .map_err(|e| wasmtime::Error::new(NotAProgram(format!("{e:#}"))))?;
-                Ok(run.call(&mut store, ())?.0.map_err(python::returned_error))
+                Ok(run.call(&mut store, ())?.0.map_err(ScriptFailure::runtime))
             }
         });
         let run_ms = elapsed_ms(run_started);
@@ -307,7 +306,7 @@ impl Sandbox {
         limits: &Limits,
     ) -> Result<Vec<bindings::mortar::robot::skills::SkillFunction>, SandboxError> {
         let session = SharedSession::new(session);
-        let set = SkillSet::start(skills, &session, limits, |api| self.new_store(api, limits), &robot_functions())?;
+        let set = SkillSet::start(skills, &session, limits, |api| self.new_store(api, limits))?;
         Ok(set.functions())
     }
 
@@ -335,11 +334,6 @@ impl Sandbox {
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 struct NotAProgram(String);
-
-/// The Python names of the robot API, which a skill's functions may not take.
-fn robot_functions() -> Vec<String> {
-    crate::prompt::api_library::functions().into_iter().map(|function| function.name).collect()
-}
 
 /// Advances the engine's epoch in the background, so that a run past its deadline is
 /// interrupted even if fuel somehow did not stop it.

@@ -26,9 +26,12 @@ pub struct ScriptFailure {
     pub action_error: Option<ActionError>,
 }
 
-/// The error string a compiled program's `run` returned: a runtime error without a line.
-pub fn returned_error(message: String) -> ScriptFailure {
-    ScriptFailure { kind: FailureKind::Runtime, traceback: message.clone(), message, line: None, action_error: None }
+impl ScriptFailure {
+    /// A runtime error without a line or traceback of its own (the message stands for
+    /// both): a compiled program's `run` returned it, or the program was refused.
+    pub fn runtime(message: String) -> Self {
+        Self { kind: FailureKind::Runtime, traceback: message.clone(), message, line: None, action_error: None }
+    }
 }
 
 pub fn script_failure(failure: script::Failure) -> ScriptFailure {

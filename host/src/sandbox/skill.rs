@@ -86,9 +86,15 @@ impl SkillSet {
         session: &SharedSession,
         limits: &Limits,
         new_store: impl Fn(ApiHost) -> Store<SessionState>,
-        robot_functions: &[String],
     ) -> Result<Self, SandboxError> {
         let mut set = Self::default();
+        if skills.is_empty() {
+            // Most runs: nothing to instantiate, no names to read from the WIT.
+            return Ok(set);
+        }
+        // The Python names of the robot API, which a skill's functions may not take.
+        let robot_functions: Vec<String> =
+            crate::prompt::api_library::functions().into_iter().map(|function| function.name).collect();
         let mut taken: BTreeSet<String> = robot_functions.iter().cloned().collect();
         for skill in skills {
             let instance = SkillInstance::start(skill, session, limits, &new_store)?;
