@@ -88,6 +88,44 @@ fn a_python_program_calling_the_course_skill_completes_task_1_with_the_skill_in_
     assert!(usage["fuel_consumed"].as_u64().unwrap() > 0);
 }
 
+/// The same courses from a Rust program, through `call_skill`.
+const RUST_COURSES_PROGRAM: &str = "\
+use crate::{Failure, Value, arm, call_skill, print};
+
+pub fn run() -> Result<(), Failure> {
+    for row in 0..4_i64 {
+        let first = row * 3 + 1;
+        let pieces = (0..3).map(|k| format!(\"brick_{}\", first + k)).collect();
+        let laid = call_skill(\"lay_course\", &[Value::Texts(pieces), Value::Integer(first), Value::Number(0.3)])?;
+        let Value::Integer(laid) = laid else { return Err(\"lay_course returns a count\".into()) };
+        print(&format!(\"row {row}: {laid}\"));
+    }
+    arm::go_home()?;
+    call_skill(\"lay_course\", &[Value::Texts(vec![\"brick_1\".into()])])?;
+    Ok(())
+}
+";
+
+#[test]
+fn a_rust_program_calls_the_course_skill_and_sees_its_error_as_a_failure() {
+    let skill = load_skill(&course_skill(&scratch("course-skill-from-rust")));
+    let builder = rust_builder("calls-a-skill");
+    let setup = RunSetup { sandbox: sandbox(), skills: &[skill], rust: &builder, limits: Limits::default() };
+    let program = Program { path: PathBuf::from("courses.rs"), code: Code::Rust(RUST_COURSES_PROGRAM.to_owned()) };
+    let report = report_json(&run::run_with(&setup, brick_wall(), program).unwrap());
+    assert_eq!(report["condition_recall"], 1.0, "unmet: {:?}", unmet(&report));
+    assert_eq!(report["output"], "row 0: 3\nrow 1: 3\nrow 2: 3\nrow 3: 3\n");
+    let trace = report["trace"].as_array().unwrap();
+    assert_eq!(trace.iter().filter(|e| e["skill"] == "course_skill").count(), 144);
+    assert_eq!(trace.last().unwrap()["action"], "go_home");
+    assert_eq!(report["skills"][0]["calls"], 5);
+    assert_eq!(report["termination"]["kind"], "runtime", "the last call's error ends the program");
+    assert_eq!(
+        report["termination"]["message"],
+        "lay_course (skill 'course_skill'): lay_course takes 3 arguments, got 1"
+    );
+}
+
 #[test]
 fn a_run_with_a_skill_gives_the_same_report_every_time() {
     let skill = load_skill(&course_skill(&scratch("course-skill-determinism")));

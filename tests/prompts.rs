@@ -138,7 +138,7 @@ fn every_parameter_the_api_library_names_is_accepted_by_python_as_a_keyword() {
 }
 
 #[test]
-fn skill_functions_join_the_api_library_in_every_method_but_not_for_rust() {
+fn skill_functions_join_the_api_library_in_every_method_and_language() {
     let skills = [SkillDoc {
         skill: "course_skill".into(),
         signature: "lay_course(pieces, first_order, safe_distance)".into(),
@@ -151,8 +151,15 @@ fn skill_functions_join_the_api_library_in_every_method_but_not_for_rust() {
     }
     let hrcpg = prompt::initial(&task_1(), &options(Method::Hrcpg), &skills).unwrap();
     assert!(hrcpg.user.contains("(skill `course_skill`): Lays the pieces one after another."), "{}", hrcpg.user);
+    for method in [Method::Hrcpg, Method::Flat] {
+        let rust = PromptOptions { language: Language::Rust, ..options(method) };
+        let prompt = prompt::initial(&task_1(), &rust, &skills).unwrap();
+        assert!(prompt.user.contains("lay_course(pieces, first_order, safe_distance)"), "{}", prompt.user);
+        assert!(prompt.user.contains("call_skill(\"name\", &["), "{}", prompt.user);
+        assert!(prompt.system.contains("motion, call_skill, Value};"), "{}", prompt.system);
+    }
     let rust = PromptOptions { language: Language::Rust, ..options(Method::Hrcpg) };
-    let prompt = prompt::initial(&task_1(), &rust, &skills).unwrap();
-    assert!(!prompt.user.contains("lay_course"), "compiled programs cannot call skills");
-    assert!(prompt.system.contains("src/program.rs"), "{}", prompt.system);
+    insta::assert_snapshot!("initial_hrcpg_rust_skills", both(&prompt::initial(&task_1(), &rust, &skills).unwrap()));
+    let without_skills = prompt::initial(&task_1(), &rust, &[]).unwrap();
+    assert!(without_skills.system.contains("motion};") && !without_skills.user.contains("call_skill"));
 }

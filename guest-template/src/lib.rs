@@ -10,8 +10,9 @@ wit_bindgen::generate!({
 
 mod program;
 
+pub use mortar::robot::skill_types::Value;
 pub use mortar::robot::types::{ActionError, Pose, Position};
-pub use mortar::robot::{arm, collaboration, effector, mobility, motion, perception};
+pub use mortar::robot::{arm, collaboration, effector, mobility, motion, perception, skills};
 
 /// Why a program stopped: a robot action it did not handle, or its own message.
 /// `?` turns a refused action into one.
@@ -48,6 +49,14 @@ impl From<&str> for Failure {
 /// Prints a line to the run's captured output (the report's `output`).
 pub fn print(text: &str) {
     mortar::robot::console::print(&format!("{text}\n"));
+}
+
+/// Calls the function `function` of a skill loaded for the run (`mortar run --skill`)
+/// with positional arguments, e.g. `call_skill("lay_course", &[Value::Texts(names),
+/// Value::Integer(1), Value::Number(0.3)])`. The skill's error, or a limit it hit, is
+/// the `Failure`.
+pub fn call_skill(function: &str, args: &[Value]) -> Result<Value, Failure> {
+    skills::call(function, args).map_err(Failure)
 }
 
 /// `pose` raised by `height` metres, the same orientation: an approach or retreat point.

@@ -75,10 +75,9 @@ pub fn run(args: &GenerateArgs) -> ExitCode {
         Ok(sandbox) => sandbox,
         Err(error) => return bad_input(format!("internal: {error}")),
     };
-    if args.language == Language::Rust && (args.method == Method::Cap || args.low_level || !args.skills.is_empty()) {
+    if args.language == Language::Rust && (args.method == Method::Cap || args.low_level) {
         return bad_input(
-            "--language rust works with --method hrcpg or flat, without --low-level and --skill \
-             (those prompts are Python's, and compiled programs do not call skills)",
+            "--language rust works with --method hrcpg or flat, without --low-level (those prompts are Python's)",
         );
     }
     let skills = match super::load_skills(&sandbox, &args.skills) {

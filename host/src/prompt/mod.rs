@@ -193,8 +193,7 @@ fn task_context(task: &Task, options: &PromptOptions, skills: &[SkillDoc]) -> se
         "limits": robot_limits(task),
         "coa": options.coa,
         "language": options.language,
-        // Only interpreted programs call skills (the program world does not import them).
-        "skills": if options.language == Language::Python { skills } else { &[] },
+        "skills": skills,
     })
 }
 
