@@ -1,10 +1,13 @@
 //! The cargo processes of a build: fetching the template's locked dependencies once
-//! (the only step that may use the network), and the offline build under a time limit.
+//! (the only step that may use the network), and the offline build under a time limit,
+//! in a network namespace of its own where the OS allows it.
 
+use std::ffi::{OsStr, OsString};
 use std::io::Read;
 use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use super::WASM_TARGET;
@@ -18,10 +21,44 @@ pub struct BuildOutput {
     pub stderr: String,
 }
 
-/// A cargo command for the template in `crate_dir`, with nothing of the caller's cargo
-/// configuration leaking in (flags meant for mortar's own build, wrappers).
-fn cargo(crate_dir: &Path, target_dir: &Path) -> Command {
-    let mut command = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+/// `unshare` as an unprivileged user: a user namespace mapping us to root (which the
+/// network namespace needs) and a network namespace with nothing but a loopback link.
+const NO_NETWORK: &[&str] = &["--user", "--map-root-user", "--net", "--"];
+
+/// Whether this machine lets an unprivileged process make a network namespace
+/// (`unshare` installed, user namespaces enabled). Probed once per process.
+pub fn network_isolation_available() -> bool {
+    static AVAILABLE: OnceLock<bool> = OnceLock::new();
+    *AVAILABLE.get_or_init(|| {
+        Command::new("unshare")
+            .args(NO_NETWORK)
+            .arg("true")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|status| status.success())
+    })
+}
+
+/// `program` run without a network where the machine allows it (see
+/// [`network_isolation_available`]), else run as it is.
+pub fn without_network(program: impl AsRef<OsStr>) -> Command {
+    if !network_isolation_available() {
+        return Command::new(program);
+    }
+    let mut command = Command::new("unshare");
+    command.args(NO_NETWORK).arg(program);
+    command
+}
+
+fn cargo_program() -> OsString {
+    std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into())
+}
+
+/// `command` (cargo) set up for the template in `crate_dir`, with nothing of the caller's
+/// cargo configuration leaking in (flags meant for mortar's own build, wrappers).
+fn for_template(mut command: Command, crate_dir: &Path, target_dir: &Path) -> Command {
     command
         .current_dir(crate_dir)
         .env("CARGO_TARGET_DIR", target_dir)
@@ -41,7 +78,7 @@ pub fn fetch_dependencies(crate_dir: &Path, target_dir: &Path) -> Result<(), Str
     if marker.exists() {
         return Ok(());
     }
-    let output = cargo(crate_dir, target_dir)
+    let output = for_template(Command::new(cargo_program()), crate_dir, target_dir)
         .args(["fetch", "--locked", "--target", WASM_TARGET])
         .output()
         .map_err(|e| format!("cannot start cargo: {e}"))?;
@@ -54,9 +91,10 @@ pub fn fetch_dependencies(crate_dir: &Path, target_dir: &Path) -> Result<(), Str
     std::fs::write(&marker, b"").map_err(|e| format!("cannot write {}: {e}", marker.display()))
 }
 
-/// Builds the template offline; stops the whole process group past `timeout`.
+/// Builds the template offline and without a network; stops the whole process group
+/// past `timeout`.
 pub fn cargo_build(crate_dir: &Path, target_dir: &Path, timeout: Duration) -> Result<BuildOutput, String> {
-    let mut child = cargo(crate_dir, target_dir)
+    let mut child = for_template(without_network(cargo_program()), crate_dir, target_dir)
         .args(["build", "--offline", "--locked", "--release", "--target", WASM_TARGET, "--message-format=json"])
         .env("CARGO_NET_OFFLINE", "true")
         .env("CARGO_TERM_COLOR", "never")
@@ -105,4 +143,31 @@ fn stop_group(child: &mut Child) {
         let _ = child.kill();
     }
     let _ = child.wait();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{network_isolation_available, without_network};
+
+    /// The network interfaces a command run through [`without_network`] sees.
+    fn interfaces_seen() -> Vec<String> {
+        let output = without_network("cat").arg("/proc/net/dev").output().expect("cat runs");
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        String::from_utf8_lossy(&output.stdout)
+            .lines()
+            .skip(2)
+            .filter_map(|line| line.split(':').next())
+            .map(|name| name.trim().to_owned())
+            .collect()
+    }
+
+    #[test]
+    fn a_build_sees_only_loopback_where_the_machine_allows_a_network_namespace() {
+        let seen = interfaces_seen();
+        if network_isolation_available() {
+            assert_eq!(seen, ["lo"]);
+        } else {
+            assert!(seen.contains(&"lo".to_owned()), "without a namespace the command runs as it is: {seen:?}");
+        }
+    }
 }
