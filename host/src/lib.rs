@@ -11,6 +11,7 @@ pub mod api;
 pub mod atomic_write;
 pub mod cell;
 pub mod cli;
+pub mod digest;
 pub mod eval;
 pub mod feedback_loop;
 pub mod geometry;

@@ -4,17 +4,19 @@
 use std::path::Path;
 
 use serde_json::{Value, json};
-use sha2::{Digest, Sha256};
+use sha2::Digest;
+
+use crate::digest::sha256_hex;
 
 /// The content key of a request.
 pub fn key(provider: &str, base_url: &str, body: &Value) -> String {
-    let mut hasher = Sha256::new();
-    hasher.update(provider.as_bytes());
-    hasher.update([0]);
-    hasher.update(base_url.as_bytes());
-    hasher.update([0]);
-    hasher.update(body.to_string().as_bytes());
-    hasher.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    sha256_hex(|hasher| {
+        hasher.update(provider.as_bytes());
+        hasher.update([0]);
+        hasher.update(base_url.as_bytes());
+        hasher.update([0]);
+        hasher.update(body.to_string().as_bytes());
+    })
 }
 
 /// The cached reply for `key`, if any (an unreadable entry counts as none).

@@ -10,16 +10,20 @@ mod process;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use sha2::{Digest, Sha256};
+use sha2::Digest;
 
 use crate::atomic_write;
+use crate::digest::sha256_hex;
 use crate::sandbox::{FailureKind, ScriptFailure};
+
+/// The template's lock file: its dependencies, fetched once per version of it.
+const TEMPLATE_LOCK: &str = include_str!("../../../guest-template/Cargo.lock");
 
 /// The template's files, as a fresh build writes them out. The WIT is ours (CI checks
 /// that guest-template/wit is the same).
 const TEMPLATE_FILES: &[(&str, &str)] = &[
     ("Cargo.toml", include_str!("../../../guest-template/Cargo.toml")),
-    ("Cargo.lock", include_str!("../../../guest-template/Cargo.lock")),
+    ("Cargo.lock", TEMPLATE_LOCK),
     ("src/lib.rs", include_str!("../../../guest-template/src/lib.rs")),
     // Cargo.toml declares the example skill, so it must be there.
     ("examples/course_skill.rs", include_str!("../../../guest-template/examples/course_skill.rs")),
@@ -132,19 +136,17 @@ impl RustBuilder {
         }
         if !output.success {
             let errors = diagnostics::errors(&output.stdout, PROGRAM_FILE);
+            let rendered = errors.iter().map(|e| e.rendered.as_str()).collect::<Vec<_>>().join("\n");
             // An error of the program points into it; one that does not (no `core` for
             // the target, a broken toolchain) is the machine's.
             let Some(first) = errors.iter().find(|e| e.line.is_some()) else {
-                let rendered: Vec<&str> = errors.iter().map(|e| e.rendered.as_str()).collect();
                 return Err(BuildError::Setup(format!(
                     "cargo failed, not at a line of the program (is the {WASM_TARGET} target installed? \
-                     `rustup target add {WASM_TARGET}`):\n{}{}",
-                    rendered.join("\n"),
+                     `rustup target add {WASM_TARGET}`):\n{rendered}{}",
                     output.stderr.trim_end()
                 )));
             };
-            let traceback = errors.iter().map(|e| e.rendered.as_str()).collect::<Vec<_>>().join("\n");
-            return Err(BuildError::Program(failure(first.message.clone(), first.line, traceback)));
+            return Err(BuildError::Program(failure(first.message.clone(), first.line, rendered)));
         }
         let artifact = self.target_dir.join(ARTIFACT);
         let wasm = std::fs::read(&artifact).map_err(|e| setup("cannot read the built component", &artifact, e))?;
@@ -156,14 +158,19 @@ impl RustBuilder {
 
 /// The cache key: the source and every template file, so a new template rebuilds.
 fn content_key(source: &str) -> String {
-    let mut hasher = Sha256::new();
-    for (path, text) in TEMPLATE_FILES {
-        hasher.update(path.as_bytes());
-        hasher.update((text.len() as u64).to_le_bytes());
-        hasher.update(text.as_bytes());
-    }
-    hasher.update(source.as_bytes());
-    hasher.finalize().iter().map(|byte| format!("{byte:02x}")).collect()
+    sha256_hex(|hasher| {
+        for (path, text) in TEMPLATE_FILES {
+            hasher.update(path.as_bytes());
+            hasher.update((text.len() as u64).to_le_bytes());
+            hasher.update(text.as_bytes());
+        }
+        hasher.update(source.as_bytes());
+    })
+}
+
+/// The key of the template's dependencies: its lock file.
+fn dependencies_key() -> String {
+    sha256_hex(|hasher| hasher.update(TEMPLATE_LOCK.as_bytes()))
 }
 
 /// Writes the template with `source` as its program. The template's own files keep

@@ -74,7 +74,7 @@ fn for_template(mut command: Command, crate_dir: &Path, target_dir: &Path) -> Co
 /// Downloads the template's dependencies, at the versions of its lock file, unless an
 /// earlier fetch for the same lock file succeeded.
 pub fn fetch_dependencies(crate_dir: &Path, target_dir: &Path) -> Result<(), String> {
-    let marker = target_dir.join(format!("mortar-fetched-{}", super::content_key("Cargo.lock")));
+    let marker = target_dir.join(format!("mortar-fetched-{}", super::dependencies_key()));
     if marker.exists() {
         return Ok(());
     }

@@ -95,7 +95,7 @@ impl SkillSet {
         // The Python names of the robot API, which a skill's functions may not take.
         let robot_functions: Vec<String> =
             crate::prompt::api_library::functions().into_iter().map(|function| function.name).collect();
-        let mut taken: BTreeSet<String> = robot_functions.iter().cloned().collect();
+        let mut taken = BTreeSet::new();
         for skill in skills {
             let instance = SkillInstance::start(skill, session, limits, &new_store)?;
             for function in &instance.functions {
@@ -178,11 +178,9 @@ impl SkillInstance {
         let call = instance
             .get_typed_func::<(String, Vec<Value>), (Result<Value, String>,)>(&mut store, "call")
             .map_err(|e| not_a_skill("call", e))?;
-        let (functions,) = describe.call(&mut store, ()).map_err(|e| {
-            let subject = format!("the skill '{}'", skill.name);
-            let report = trap::classify(&e, &subject, limits, store.data().limiter.refused_growth_to);
-            fail(format!("`functions` failed: {}", report.message))
-        })?;
+        let (functions,) = describe
+            .call(&mut store, ())
+            .map_err(|e| fail(format!("`functions` failed: {}", classify_fault(&e, &skill.name, &store, limits))))?;
         let calls_made = store.data().api.session().lock().host_calls();
         if calls_made > 0 {
             return Err(fail("`functions` called the robot; it must only describe the skill".to_owned()));
@@ -201,14 +199,18 @@ impl SkillInstance {
             Ok((Err(message),)) => Ok(Err(format!("{function} (skill '{}'): {message}", self.name))),
             Err(error) if error.downcast_ref::<HostCallLimitExceeded>().is_some() => Err(error),
             Err(error) => {
-                let subject = format!("the skill '{}'", self.name);
-                let refused_growth = self.store.data().limiter.refused_growth_to;
-                let report = trap::classify(&error, &subject, &self.limits, refused_growth);
-                self.stopped = Some(report.message.clone());
-                Ok(Err(format!("{function}: {}", report.message)))
+                let message = classify_fault(&error, &self.name, &self.store, &self.limits);
+                self.stopped = Some(message.clone());
+                Ok(Err(format!("{function}: {message}")))
             }
         }
     }
+}
+
+/// What a trap or fault inside the skill `name` was, in words that name the skill.
+fn classify_fault(error: &wasmtime::Error, name: &str, store: &Store<SessionState>, limits: &Limits) -> String {
+    let refused_growth = store.data().limiter.refused_growth_to;
+    trap::classify(error, &format!("the skill '{name}'"), limits, refused_growth).message
 }
 
 /// Whether `name` is a Python identifier in snake_case.
