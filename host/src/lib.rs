@@ -9,6 +9,7 @@
 pub mod action;
 pub mod api;
 pub mod atomic_write;
+pub mod bench;
 pub mod bounded;
 pub mod cell;
 pub mod check;

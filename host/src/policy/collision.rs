@@ -27,12 +27,28 @@ const ARM_COLUMN: &str = "robot base";
 /// A mobile manipulator's wheeled platform.
 pub const BASE: &str = "mobile base";
 
-/// One solid body with a name for messages.
+/// One solid body with a name for messages. Robot bodies are made at every checked
+/// configuration of a sweep, so a body owns no heap memory but a piece's name.
 pub struct Body {
-    pub name: String,
+    pub name: Cow<'static, str>,
     pub pose: Transform,
-    pub shape: Box<dyn Shape>,
+    solid: Solid,
     aabb: Aabb,
+}
+
+/// A body's parry shape, held by value.
+enum Solid {
+    Capsule(Capsule),
+    Cuboid(Cuboid),
+}
+
+impl Solid {
+    fn shape(&self) -> &dyn Shape {
+        match self {
+            Solid::Capsule(capsule) => capsule,
+            Solid::Cuboid(cuboid) => cuboid,
+        }
+    }
 }
 
 /// A body's shape and size.
@@ -66,27 +82,31 @@ impl Outline {
 
 impl From<Outline> for Body {
     fn from(outline: Outline) -> Self {
-        let shape: Box<dyn Shape> = match outline.form {
-            Form::Capsule { a, b, radius } => Box::new(Capsule::new(a, b, radius)),
-            Form::Cuboid { half } => Box::new(Cuboid::new(half)),
+        let solid = match outline.form {
+            Form::Capsule { a, b, radius } => Solid::Capsule(Capsule::new(a, b, radius)),
+            Form::Cuboid { half } => Solid::Cuboid(Cuboid::new(half)),
         };
-        Body::new(outline.name.into_owned(), outline.pose, shape)
+        Body::new(outline.name, outline.pose, solid)
     }
 }
 
 impl Body {
-    fn new(name: impl Into<String>, pose: Transform, shape: Box<dyn Shape>) -> Self {
-        let aabb = shape.compute_aabb(&pose);
-        Self { name: name.into(), pose, shape, aabb }
+    fn new(name: Cow<'static, str>, pose: Transform, solid: Solid) -> Self {
+        let aabb = solid.shape().compute_aabb(&pose);
+        Self { name, pose, solid, aabb }
     }
 
-    fn cuboid(name: impl Into<String>, pose: Transform, half_extents: Vec3) -> Self {
-        Self::new(name, pose, Box::new(Cuboid::new(half_extents)))
+    fn cuboid(name: impl Into<Cow<'static, str>>, pose: Transform, half_extents: Vec3) -> Self {
+        Self::new(name.into(), pose, Solid::Cuboid(Cuboid::new(half_extents)))
+    }
+
+    fn shape(&self) -> &dyn Shape {
+        self.solid.shape()
     }
 
     fn touches(&self, other: &Body) -> bool {
         self.aabb.intersects(&other.aabb)
-            && intersection_test(&self.pose, self.shape.as_ref(), &other.pose, other.shape.as_ref())
+            && intersection_test(&self.pose, self.shape(), &other.pose, other.shape())
                 .is_ok_and(|result| result.intersecting)
     }
 }
@@ -121,6 +141,17 @@ pub fn robot_bodies(robot: &Robot, config: &Configuration, world: &World) -> Vec
     robot_bodies_holding(robot, config, carried, robot.gripper_closed)
 }
 
+/// [`robot_bodies`], with the tool centre point's transform they were placed by: the
+/// sweep checks the workspace with it, and the arm's kinematics runs once.
+pub fn robot_bodies_and_tool(robot: &Robot, config: &Configuration, world: &World) -> (Vec<Body>, Transform) {
+    let carried = world.held_state().map(|held| {
+        let piece = &world.pieces[held.index];
+        Carried { name: &piece.name, size: piece.size, in_tool: held.in_tool }
+    });
+    let (outlines, tool) = outlines_and_tool(robot, config, carried, robot.gripper_closed);
+    (outlines.into_iter().map(Body::from).collect(), tool)
+}
+
 /// The robot's bodies in `config` carrying `carried` (last) with the gripper closed or
 /// not, ready for the collision tests.
 pub fn robot_bodies_holding(
@@ -140,10 +171,20 @@ pub fn robot_outlines(
     carried: Option<Carried>,
     gripper_closed: bool,
 ) -> Vec<Outline> {
+    outlines_and_tool(robot, config, carried, gripper_closed).0
+}
+
+/// [`robot_outlines`] and the tool centre point's transform.
+fn outlines_and_tool(
+    robot: &Robot,
+    config: &Configuration,
+    carried: Option<Carried>,
+    gripper_closed: bool,
+) -> (Vec<Outline>, Transform) {
     let shrink = |r: f64| (r - SKIN_M).max(0.001);
     let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
     let base = config.base;
-    let mut bodies = Vec::new();
+    let mut bodies = Vec::with_capacity(12);
     if let Some(platform) = &robot.description.base {
         let [x, y] = platform.footprint_m;
         let deck = platform.height_m;
@@ -182,7 +223,7 @@ pub fn robot_outlines(
         let half = Vec3::from(piece.size) / 2.0 - Vec3::splat(SKIN_M);
         bodies.push(Outline::cuboid(format!("{HELD_PREFIX}{}", piece.name), tool * piece.in_tool, half));
     }
-    bodies
+    (bodies, tool)
 }
 
 /// The effector's bodies.
@@ -244,7 +285,7 @@ pub fn bounding_boxes(bodies: &[Body], except: &str) -> Vec<(Vec3, Vec3)> {
 /// The first robot body that reaches into the box at `center` with half extents `half`.
 pub fn inside_box(robot_bodies: &[Body], center: Vec3, half: Vec3) -> Option<String> {
     let zone = Body::cuboid("zone", Transform::from_translation(center), half);
-    robot_bodies.iter().find(|part| part.touches(&zone)).map(|part| part.name.clone())
+    robot_bodies.iter().find(|part| part.touches(&zone)).map(|part| part.name.to_string())
 }
 
 /// Whether a robot part and a scene body are never tested: the robot's column and its
@@ -267,43 +308,61 @@ pub fn first_contact(robot_bodies: &[Body], scene: &[Body]) -> Option<Contact> {
     for (part_index, part) in robot_bodies.iter().enumerate() {
         for body in scene {
             if !exempt(part, body) && part.touches(body) {
-                return Some(Contact { part_index, part: part.name.clone(), obstacle: body.name.clone() });
+                return Some(Contact { part_index, part: part.name.to_string(), obstacle: body.name.to_string() });
             }
         }
     }
     None
 }
 
-/// How far the robot's bodies are from the scene, at least, metres: 0 where two touch.
-/// Every pair's boxes are measured first (nanoseconds each); the pair of nearest boxes
-/// is measured exactly (microseconds), and then, nearest boxes first, only the pairs
-/// whose boxes are nearer than the nearest bodies found so far: no other pair can be
-/// nearer, so this is the minimum over every pair, for a handful of exact measurements.
-pub fn clearance(robot_bodies: &[Body], scene: &[Body]) -> f64 {
-    let mut pairs: Vec<(f64, &Body, &Body)> = robot_bodies
-        .iter()
-        .flat_map(|part| scene.iter().map(move |body| (part, body)))
-        .filter(|(part, body)| !exempt(part, body))
-        .map(|(part, body)| (box_distance(&part.aabb, &body.aabb), part, body))
-        .collect();
-    let exact = |&(between_boxes, part, body): &(f64, &Body, &Body)| {
-        distance(&part.pose, part.shape.as_ref(), &body.pose, body.shape.as_ref())
-            .map_or(between_boxes, |measured| measured.distance)
-            .max(0.0)
-    };
-    let Some(first) = (0..pairs.len()).min_by(|&i, &j| pairs[i].0.total_cmp(&pairs[j].0)) else {
-        return f64::INFINITY;
-    };
-    let mut nearest = exact(&pairs.swap_remove(first));
-    pairs.retain(|pair| pair.0 < nearest);
-    pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-    for pair in &pairs {
-        if nearest == 0.0 || pair.0 >= nearest {
-            break;
+/// Measures how far the robot is from the scene; a sweep keeps one for all its samples,
+/// so that its working list is allocated once.
+#[derive(Default)]
+pub struct Clearance {
+    /// Pairs (the distance of their boxes, robot part, scene body) still to measure.
+    candidates: Vec<(f64, usize, usize)>,
+}
+
+impl Clearance {
+    /// How far the robot's bodies are from the scene, at least, metres: 0 where two
+    /// touch. Every pair's boxes are measured first (nanoseconds each); the pair of
+    /// nearest boxes is measured exactly (microseconds), and then, nearest boxes first,
+    /// only the pairs whose boxes are nearer than the nearest bodies found so far: no
+    /// other pair can be nearer (a body lies inside its box), so this is the minimum
+    /// over every pair, for a handful of exact measurements.
+    pub fn measure(&mut self, robot_bodies: &[Body], scene: &[Body]) -> f64 {
+        self.candidates.clear();
+        for (i, part) in robot_bodies.iter().enumerate() {
+            for (j, body) in scene.iter().enumerate() {
+                if !exempt(part, body) {
+                    self.candidates.push((box_distance(&part.aabb, &body.aabb), i, j));
+                }
+            }
         }
-        nearest = nearest.min(exact(pair));
+        let exact = |&(between_boxes, i, j): &(f64, usize, usize)| {
+            exact_distance(&robot_bodies[i], &scene[j], between_boxes)
+        };
+        let pairs = &mut self.candidates;
+        let Some(first) = (0..pairs.len()).min_by(|&a, &b| pairs[a].0.total_cmp(&pairs[b].0)) else {
+            return f64::INFINITY;
+        };
+        let mut nearest = exact(&pairs.swap_remove(first));
+        pairs.retain(|pair| pair.0 < nearest);
+        pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for pair in pairs.iter() {
+            if nearest == 0.0 || pair.0 >= nearest {
+                break;
+            }
+            nearest = nearest.min(exact(pair));
+        }
+        nearest
     }
-    nearest
+}
+
+/// The distance between two bodies (0 where they overlap); their boxes' distance if
+/// parry cannot measure the pair.
+fn exact_distance(part: &Body, body: &Body, between_boxes: f64) -> f64 {
+    distance(&part.pose, part.shape(), &body.pose, body.shape()).map_or(between_boxes, |measured| measured.distance).max(0.0)
 }
 
 /// The distance between two axis-aligned boxes (0 where they overlap).

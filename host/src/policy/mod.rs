@@ -8,7 +8,7 @@ pub mod collision;
 pub mod sweep;
 
 use crate::action::{ActionError, ActionErrorKind};
-use crate::geometry::Pose;
+use crate::geometry::Vec3;
 use crate::robot::{Configuration, Plan, Robot};
 use crate::sim::World;
 use crate::task::Workspace;
@@ -57,7 +57,8 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
         swept
     };
     // How far the robot may move before the next check; the start is where it stands.
-    let mut free = collision::clearance(&collision::robot_bodies(robot, start, world), &scene);
+    let mut clearance = collision::Clearance::default();
+    let mut free = clearance.measure(&collision::robot_bodies(robot, start, world), &scene);
     for (index, pair) in plan.waypoints.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
         let length = bound.between(a, b);
@@ -68,13 +69,13 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
             work.charge(1)?;
             let config = sweep::interpolate(a, b, t);
             let fraction = (index as f64 + t) * 100.0 / segments as f64;
+            let (bodies, tool) = collision::robot_bodies_and_tool(robot, &config, world);
             if let Some(workspace) = &world.workspace
-                && let Err(error) = check_workspace(&robot.tool_pose_at(&config), workspace, fraction)
+                && let Err(error) = check_workspace(tool.translation, workspace, fraction)
             {
                 return Err(Refusal { error, swept: swept_to(index, config), contact: None });
             }
-            let bodies = collision::robot_bodies(robot, &config, world);
-            free = collision::clearance(&bodies, &scene);
+            free = clearance.measure(&bodies, &scene);
             if free > 0.0 {
                 continue;
             }
@@ -97,9 +98,9 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
 /// How far past the workspace's faces the tool may stray between planned points, metres.
 const WORKSPACE_TOLERANCE_M: f64 = 0.001;
 
-/// Refuses a tool position outside the task's workspace box.
-fn check_workspace(tool: &Pose, workspace: &Workspace, fraction: f64) -> Result<(), ActionError> {
-    let point = tool.position().as_array();
+/// Refuses a tool centre point outside the task's workspace box.
+fn check_workspace(tool: Vec3, workspace: &Workspace, fraction: f64) -> Result<(), ActionError> {
+    let point = [tool.x, tool.y, tool.z];
     // Between the planner's points the tool strays micrometres off its line: a motion
     // along the fence's edge is not leaving it.
     let axis = (0..3).find(|&k| {

@@ -32,6 +32,10 @@ pub struct ApiFunction {
     pub rust_signature: String,
     /// The WIT doc comment, as one paragraph.
     pub doc: String,
+    /// What it returns, as the WIT writes it (`result<pose, action-error>`; empty for
+    /// nothing).
+    #[serde(skip)]
+    pub returns: String,
 }
 
 /// Every robot function of the WIT, with its doc comment.
@@ -79,6 +83,7 @@ fn parse(interface: &'static str, text: &str) -> Vec<ApiFunction> {
                 rust_signature: format!("{interface}::{name}({}){returns}", typed.join(", ")),
                 name,
                 doc: doc.join(" "),
+                returns: result.to_owned(),
             });
         }
         doc.clear();

@@ -8,7 +8,13 @@ pub const WASM_STACK_BYTES: usize = 1 << 20;
 
 /// Component model on; fuel and epoch interruption, which bound every run; the stack limit.
 pub fn config() -> wasmtime::Config {
+    config_with_fuel(true)
+}
+
+/// [`config`], or without fuel (`fuel` false): epoch interruption alone, which only
+/// `mortar bench --compare` uses, to measure what counting fuel costs.
+pub fn config_with_fuel(fuel: bool) -> wasmtime::Config {
     let mut config = wasmtime::Config::new();
-    config.wasm_component_model(true).consume_fuel(true).epoch_interruption(true).max_wasm_stack(WASM_STACK_BYTES);
+    config.wasm_component_model(true).consume_fuel(fuel).epoch_interruption(true).max_wasm_stack(WASM_STACK_BYTES);
     config
 }

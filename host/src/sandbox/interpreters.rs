@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use wasmtime::Engine;
 use wasmtime::component::Component;
 
-use super::cache::CacheSource;
+use super::cache::{CacheSource, ComponentCache};
 
 /// An interpreter that runs Python programs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
@@ -59,9 +59,9 @@ impl Interpreter {
         self.embedded().wasm.len()
     }
 
-    /// The interpreter ready for `engine`: the precompiled code, or (on a CPU it does
-    /// not fit) the component compiled now.
-    pub fn load(self, engine: &Engine) -> Result<(Component, CacheSource), String> {
+    /// The interpreter ready for `engine`: the precompiled code, or (on a CPU or an
+    /// engine it does not fit) the component compiled, by way of `cache`.
+    pub fn load(self, engine: &Engine, cache: &ComponentCache) -> Result<(Component, CacheSource), String> {
         let embedded = self.embedded();
         if embedded.wasm.is_empty() {
             return Err(format!(
@@ -78,9 +78,7 @@ impl Interpreter {
         if let Ok(component) = unsafe { Component::deserialize(engine, embedded.precompiled) } {
             return Ok((component, CacheSource::Embedded));
         }
-        Component::new(engine, embedded.wasm)
-            .map(|component| (component, CacheSource::Compiled))
-            .map_err(|error| format!("{error:#}"))
+        cache.load(engine, embedded.wasm).map_err(|error| format!("{error:#}"))
     }
 }
 

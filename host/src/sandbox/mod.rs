@@ -133,6 +133,8 @@ pub struct Sandbox {
     interpreters: Mutex<HashMap<Interpreter, bindings::PythonInterpreterPre<SessionState>>>,
     /// This process's private build folder, made when first needed (no disk cache).
     private_dir: std::sync::OnceLock<PathBuf>,
+    /// Whether guests count fuel (always, but in `mortar bench --compare`'s baseline).
+    fuel: bool,
 }
 
 impl Sandbox {
@@ -167,7 +169,15 @@ impl Sandbox {
 
     /// Sets up the engine. `cache_dir` holds precompiled components (none: memory only).
     pub fn new(cache_dir: Option<PathBuf>) -> Result<Self, SandboxError> {
-        let engine = Engine::new(&engine_config::config()).map_err(|e| SandboxError::Engine(e.to_string()))?;
+        Self::with_fuel(cache_dir, true)
+    }
+
+    /// [`Sandbox::new`], or (`fuel` false) an engine that counts no fuel: runs are then
+    /// bounded by the deadline and the host's limits only. For measuring what fuel
+    /// costs; the interpreters are compiled for it on first use (and cached).
+    pub fn with_fuel(cache_dir: Option<PathBuf>, fuel: bool) -> Result<Self, SandboxError> {
+        let config = engine_config::config_with_fuel(fuel);
+        let engine = Engine::new(&config).map_err(|e| SandboxError::Engine(e.to_string()))?;
         start_epoch_ticker(&engine);
         let mut linker = Linker::new(&engine);
         let link = |e: wasmtime::Error| SandboxError::Link { what: "robot API".into(), message: e.to_string() };
@@ -182,6 +192,7 @@ impl Sandbox {
             cache: cache::ComponentCache::new(cache_dir),
             interpreters: Mutex::new(HashMap::new()),
             private_dir: std::sync::OnceLock::new(),
+            fuel,
         })
     }
 
@@ -207,7 +218,7 @@ impl Sandbox {
         }
         let what = format!("{} interpreter", interpreter.label());
         let (component, source) =
-            interpreter.load(&self.engine).map_err(|message| SandboxError::Compile { what: what.clone(), message })?;
+            interpreter.load(&self.engine, &self.cache).map_err(|message| SandboxError::Compile { what: what.clone(), message })?;
         let grant = match interpreter {
             Interpreter::Monty => imports::Grant::Program,
             Interpreter::Cpython => imports::Grant::Cpython,
@@ -336,7 +347,7 @@ impl Sandbox {
                     .unwrap_or_else(|| Ended::Trapped(trap::classify(&error, "the program", limits, refused_growth)))
             }
         };
-        let fuel_consumed = limits.fuel.saturating_sub(store.get_fuel().unwrap_or(0));
+        let fuel_consumed = if self.fuel { limits.fuel.saturating_sub(store.get_fuel().unwrap_or(0)) } else { 0 };
         let (session, skills) = store.into_data().api.into_session().ok_or(SandboxError::SessionShared)?;
         Ok(RunOutcome {
             ended,
@@ -372,8 +383,10 @@ impl Sandbox {
         };
         let mut store = Store::new(&self.engine, state);
         store.limiter(|state| &mut state.limiter);
-        // Fuel is on in the engine config, so setting it cannot fail.
-        let _ = store.set_fuel(limits.fuel);
+        if self.fuel {
+            // Fuel is on in the engine config, so setting it cannot fail.
+            let _ = store.set_fuel(limits.fuel);
+        }
         // Every tick calls back: a cancelled run stops at once, any other when its
         // ticks are spent (the wall-clock deadline, as an interrupt trap).
         let mut ticks_left = limits.deadline_ms.div_ceil(EPOCH_TICK.as_millis().max(1) as u64).max(1);
