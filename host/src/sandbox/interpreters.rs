@@ -7,7 +7,14 @@ use serde::{Deserialize, Serialize};
 use wasmtime::Engine;
 use wasmtime::component::Component;
 
+use std::ptr::NonNull;
+
 use super::cache::{CacheSource, ComponentCache};
+use super::code_in_place::Aligned;
+
+/// The interpreters' precompiled code, page-aligned so that it runs where it lies.
+static MONTY_PRECOMPILED: &Aligned<[u8]> = &Aligned(*include_bytes!(concat!(env!("OUT_DIR"), "/monty.cwasm")));
+static CPYTHON_PRECOMPILED: &Aligned<[u8]> = &Aligned(*include_bytes!(concat!(env!("OUT_DIR"), "/cpython.cwasm")));
 
 /// An interpreter that runs Python programs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
@@ -38,11 +45,11 @@ impl Interpreter {
     fn embedded(self) -> Embedded {
         match self {
             Interpreter::Monty => Embedded {
-                precompiled: include_bytes!(concat!(env!("OUT_DIR"), "/monty.cwasm")),
+                precompiled: &MONTY_PRECOMPILED.0,
                 wasm: include_bytes!(concat!(env!("OUT_DIR"), "/monty.wasm")),
             },
             Interpreter::Cpython => Embedded {
-                precompiled: include_bytes!(concat!(env!("OUT_DIR"), "/cpython.cwasm")),
+                precompiled: &CPYTHON_PRECOMPILED.0,
                 wasm: include_bytes!(concat!(env!("OUT_DIR"), "/cpython.wasm")),
             },
         }
@@ -70,12 +77,13 @@ impl Interpreter {
             ));
         }
         // SAFETY: wasmtime requires a trusted artifact of `precompile_component` for
-        // this engine's settings. These bytes are part of this binary: the build script
-        // wrote them with the settings of engine_config.rs, which every engine uses.
-        // wasmtime also checks the version and settings, and refuses code that does not
-        // fit; then the component is compiled instead.
+        // this engine's settings, and (run in place) memory that outlives the code and
+        // never changes. These bytes are part of this binary (static, read-only): the
+        // build script wrote them with the settings of engine_config.rs, which every
+        // engine uses. wasmtime also checks the version and settings, and refuses code
+        // that does not fit; then the component is compiled instead.
         #[allow(unsafe_code)]
-        if let Ok(component) = unsafe { Component::deserialize(engine, embedded.precompiled) } {
+        if let Ok(component) = unsafe { Component::deserialize_raw(engine, NonNull::from(embedded.precompiled)) } {
             return Ok((component, CacheSource::Embedded));
         }
         cache.load(engine, embedded.wasm).map_err(|error| format!("{error:#}"))

@@ -4,6 +4,7 @@
 pub mod bindings;
 pub mod cache;
 pub mod cancel;
+mod code_in_place;
 pub mod engine_config;
 pub mod imports;
 pub mod interpreters;
@@ -176,7 +177,8 @@ impl Sandbox {
     /// bounded by the deadline and the host's limits only. For measuring what fuel
     /// costs; the interpreters are compiled for it on first use (and cached).
     pub fn with_fuel(cache_dir: Option<PathBuf>, fuel: bool) -> Result<Self, SandboxError> {
-        let config = engine_config::config_with_fuel(fuel);
+        let mut config = engine_config::config_with_fuel(fuel);
+        config.with_custom_code_memory(Some(code_in_place::hook()));
         let engine = Engine::new(&config).map_err(|e| SandboxError::Engine(e.to_string()))?;
         start_epoch_ticker(&engine);
         let mut linker = Linker::new(&engine);
