@@ -63,7 +63,11 @@ fn parse_stubs(text: &str) -> Result<HashMap<String, MontyObject>, String> {
     let serde_json::Value::Object(entries) = serde_json::from_str(text).map_err(|e| e.to_string())? else {
         return Err("the stubs must be a JSON object".into());
     };
-    entries.into_iter().map(|(name, value)| to_python(&value).map(|v| (name.clone(), v)).ok_or(name)).collect::<Result<_, _>>().map_err(|name| format!("stub {name}: not null, a bool, a number or a list of those"))
+    entries
+        .into_iter()
+        .map(|(name, value)| to_python(&value).map(|v| (name.clone(), v)).ok_or(name))
+        .collect::<Result<_, _>>()
+        .map_err(|name| format!("stub {name}: not null, a bool, a number or a list of those"))
 }
 
 fn to_python(value: &serde_json::Value) -> Option<MontyObject> {
@@ -80,8 +84,7 @@ fn to_python(value: &serde_json::Value) -> Option<MontyObject> {
 fn run(source: &str, filename: &str, stubs: &HashMap<String, MontyObject>) -> Result<(), String> {
     let shown = |e: MontyException| format!("{e:?}");
     let mut sink = Sink;
-    let runner =
-        MontyRun::new(source.to_owned(), filename, Vec::new(), CompileOptions::default()).map_err(shown)?;
+    let runner = MontyRun::new(source.to_owned(), filename, Vec::new(), CompileOptions::default()).map_err(shown)?;
     let limits = ResourceLimits {
         max_memory: Some(MAX_MEMORY_BYTES),
         max_recursion_depth: MAX_RECURSION_DEPTH,

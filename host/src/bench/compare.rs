@@ -39,13 +39,23 @@ pub fn compare(sandbox: &Sandbox, comparison: &Comparison<'_>) -> Result<Vec<Str
     let table = folder.join("stubs.json");
     std::fs::write(&table, stubs::monty_table()).map_err(|e| format!("{}: {e}", table.display()))?;
     let result = (|| {
-        let mut lines = vec![format!("compare (medians; a ratio is mortar's time over the baseline's; {}):", python_version())];
+        let mut lines =
+            vec![format!("compare (medians; a ratio is mortar's time over the baseline's; {}):", python_version())];
         lines.extend(whole_process(comparison, &harness)?);
         eprintln!("mortar bench: an engine without fuel compiles the interpreters on first use (then cached)");
         let unfueled = Sandbox::with_fuel(Sandbox::default_cache_dir(), false).map_err(|e| e.to_string())?;
         for program in comparison.programs {
             for (interpreter, choice) in super::measure::INTERPRETERS {
-                lines.push(interpreter_line(sandbox, &unfueled, comparison, program, interpreter, choice, &harness, &table)?);
+                lines.push(interpreter_line(
+                    sandbox,
+                    &unfueled,
+                    comparison,
+                    program,
+                    interpreter,
+                    choice,
+                    &harness,
+                    &table,
+                )?);
             }
         }
         Ok(lines)
@@ -157,7 +167,8 @@ fn native_monty(table: &Path, program: &Path, iterations: usize) -> Result<Optio
     if !output.status.success() {
         return Err(format!("{}: {}", binary.display(), String::from_utf8_lossy(&output.stderr).trim()));
     }
-    let samples: Vec<f64> = String::from_utf8_lossy(&output.stdout).lines().filter_map(|l| l.trim().parse().ok()).collect();
+    let samples: Vec<f64> =
+        String::from_utf8_lossy(&output.stdout).lines().filter_map(|l| l.trim().parse().ok()).collect();
     Ok(Some(("native Monty", median(&samples))))
 }
 
@@ -194,7 +205,7 @@ fn timed(command: &mut Command, must_succeed: bool) -> Result<f64, String> {
     let status =
         command.stdout(Stdio::null()).stderr(Stdio::null()).status().map_err(|e| format!("{command:?}: {e}"))?;
     let ms = started.elapsed().as_secs_f64() * 1000.0;
-    if must_succeed && !status.success() || status.code().is_none_or(|code| code > 1) {
+    if (must_succeed && !status.success()) || status.code().is_none_or(|code| code > 1) {
         return Err(format!("{command:?} ended {status}"));
     }
     Ok(ms)

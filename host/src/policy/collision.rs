@@ -339,9 +339,8 @@ impl Clearance {
                 }
             }
         }
-        let exact = |&(between_boxes, i, j): &(f64, usize, usize)| {
-            exact_distance(&robot_bodies[i], &scene[j], between_boxes)
-        };
+        let exact =
+            |&(between_boxes, i, j): &(f64, usize, usize)| exact_distance(&robot_bodies[i], &scene[j], between_boxes);
         let pairs = &mut self.candidates;
         let Some(first) = (0..pairs.len()).min_by(|&a, &b| pairs[a].0.total_cmp(&pairs[b].0)) else {
             return f64::INFINITY;
@@ -362,7 +361,9 @@ impl Clearance {
 /// The distance between two bodies (0 where they overlap); their boxes' distance if
 /// parry cannot measure the pair.
 fn exact_distance(part: &Body, body: &Body, between_boxes: f64) -> f64 {
-    distance(&part.pose, part.shape(), &body.pose, body.shape()).map_or(between_boxes, |measured| measured.distance).max(0.0)
+    distance(&part.pose, part.shape(), &body.pose, body.shape())
+        .map_or(between_boxes, |measured| measured.distance)
+        .max(0.0)
 }
 
 /// The distance between two axis-aligned boxes (0 where they overlap).

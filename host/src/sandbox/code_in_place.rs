@@ -35,18 +35,14 @@ impl CustomCodeMemory for Protect {
         // (which lives as long as the code): no Rust reference writes to it once
         // published, and W^X holds as it does with wasmtime's own publish.
         #[allow(unsafe_code)]
-        unsafe {
-            mprotect(ptr.cast_mut().cast(), len, MprotectFlags::READ | MprotectFlags::EXEC)
-        }
-        .map_err(|error| wasmtime::Error::msg(format!("cannot make code executable: {error}")))
+        unsafe { mprotect(ptr.cast_mut().cast(), len, MprotectFlags::READ | MprotectFlags::EXEC) }
+            .map_err(|error| wasmtime::Error::msg(format!("cannot make code executable: {error}")))
     }
 
     fn unpublish_executable(&self, ptr: *const u8, len: usize) -> wasmtime::Result<()> {
         // SAFETY: as above; wasmtime guarantees no code runs from it any more.
         #[allow(unsafe_code)]
-        unsafe {
-            mprotect(ptr.cast_mut().cast(), len, MprotectFlags::READ | MprotectFlags::WRITE)
-        }
-        .map_err(|error| wasmtime::Error::msg(format!("cannot release code memory: {error}")))
+        unsafe { mprotect(ptr.cast_mut().cast(), len, MprotectFlags::READ | MprotectFlags::WRITE) }
+            .map_err(|error| wasmtime::Error::msg(format!("cannot release code memory: {error}")))
     }
 }

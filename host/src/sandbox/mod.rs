@@ -219,8 +219,9 @@ impl Sandbox {
             return Ok((pre.clone(), CacheSource::Memory));
         }
         let what = format!("{} interpreter", interpreter.label());
-        let (component, source) =
-            interpreter.load(&self.engine, &self.cache).map_err(|message| SandboxError::Compile { what: what.clone(), message })?;
+        let (component, source) = interpreter
+            .load(&self.engine, &self.cache)
+            .map_err(|message| SandboxError::Compile { what: what.clone(), message })?;
         let grant = match interpreter {
             Interpreter::Monty => imports::Grant::Program,
             Interpreter::Cpython => imports::Grant::Cpython,
