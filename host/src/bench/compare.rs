@@ -39,23 +39,19 @@ pub fn compare(sandbox: &Sandbox, comparison: &Comparison<'_>) -> Result<Vec<Str
     let table = folder.join("stubs.json");
     std::fs::write(&table, stubs::monty_table()).map_err(|e| format!("{}: {e}", table.display()))?;
     let result = (|| {
-        let mut lines =
-            vec![format!("compare (medians; a ratio is mortar's time over the baseline's; {}):", python_version())];
-        lines.extend(whole_process(comparison, &harness)?);
+        let python = python_executable()?;
+        let mut lines = vec![format!(
+            "compare (medians; a ratio is mortar's time over the baseline's; the baseline is {}):",
+            python_version(&python)
+        )];
+        lines.extend(whole_process(comparison, &python, &harness)?);
         eprintln!("mortar bench: an engine without fuel compiles the interpreters on first use (then cached)");
         let unfueled = Sandbox::with_fuel(Sandbox::default_cache_dir(), false).map_err(|e| e.to_string())?;
+        let baselines = Baselines { python: &python, harness: &harness, table: &table };
         for program in comparison.programs {
             for (interpreter, choice) in super::measure::INTERPRETERS {
-                lines.push(interpreter_line(
-                    sandbox,
-                    &unfueled,
-                    comparison,
-                    program,
-                    interpreter,
-                    choice,
-                    &harness,
-                    &table,
-                )?);
+                let line = interpreter_line(sandbox, &unfueled, comparison, program, interpreter, choice, &baselines)?;
+                lines.push(line);
             }
         }
         Ok(lines)
@@ -67,11 +63,11 @@ pub fn compare(sandbox: &Sandbox, comparison: &Comparison<'_>) -> Result<Vec<Str
 /// `mortar run` of the task against `python3 -I -S` running its program with stubs, in
 /// pairs whose order alternates, after one unmeasured run of each (a cold cache is not
 /// what is compared).
-fn whole_process(comparison: &Comparison<'_>, harness: &Path) -> Result<Vec<String>, String> {
+fn whole_process(comparison: &Comparison<'_>, python: &Path, harness: &Path) -> Result<Vec<String>, String> {
     let mortar = std::env::current_exe().map_err(|e| format!("the mortar binary: {e}"))?;
     let mut mortar_run = Command::new(mortar);
     mortar_run.arg("run").arg(comparison.whole_task).arg("--program").arg(comparison.whole_program);
-    let mut python_run = bare_python(harness, comparison.whole_program);
+    let mut python_run = bare_python(python, harness, comparison.whole_program);
     timed(&mut mortar_run, false)?;
     timed(&mut python_run, true)?;
     let (mut ours, mut theirs, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
@@ -97,8 +93,15 @@ fn whole_process(comparison: &Comparison<'_>, harness: &Path) -> Result<Vec<Stri
     )])
 }
 
+/// What the native baselines run: the interpreter, the harness with its stubs, and
+/// native Monty's stub table.
+struct Baselines<'a> {
+    python: &'a Path,
+    harness: &'a Path,
+    table: &'a Path,
+}
+
 /// One program under one interpreter: in the sandbox with fuel and without, and native.
-#[allow(clippy::too_many_arguments)]
 fn interpreter_line(
     fueled: &Sandbox,
     unfueled: &Sandbox,
@@ -106,8 +109,7 @@ fn interpreter_line(
     program: &Path,
     interpreter: Interpreter,
     choice: PythonChoice,
-    harness: &Path,
-    table: &Path,
+    baselines: &Baselines<'_>,
 ) -> Result<String, String> {
     let loaded = Program::load(program).map_err(|e| e.to_string())?;
     let in_sandbox = |sandbox: &Sandbox| -> Result<Vec<f64>, String> {
@@ -126,8 +128,8 @@ fn interpreter_line(
     let with_fuel = median(&in_sandbox(fueled)?);
     let without_fuel = median(&in_sandbox(unfueled)?);
     let native = match interpreter {
-        Interpreter::Monty => native_monty(table, program, comparison.iterations)?,
-        Interpreter::Cpython => native_cpython(harness, program, comparison.iterations)?,
+        Interpreter::Monty => native_monty(baselines.table, program, comparison.iterations)?,
+        Interpreter::Cpython => native_cpython(baselines, program, comparison.iterations)?,
     };
     let label = interpreter.label();
     let Some((native_name, native)) = native else {
@@ -174,10 +176,16 @@ fn native_monty(table: &Path, program: &Path, iterations: usize) -> Result<Optio
 
 /// Median time CPython took to execute the program (after starting and reading it), a
 /// fresh `python3 -I -S` each run.
-fn native_cpython(harness: &Path, program: &Path, iterations: usize) -> Result<Option<(&'static str, f64)>, String> {
+fn native_cpython(
+    baselines: &Baselines<'_>,
+    program: &Path,
+    iterations: usize,
+) -> Result<Option<(&'static str, f64)>, String> {
     let samples = (0..iterations.max(1))
         .map(|_| {
-            let output = bare_python(harness, program).output().map_err(|e| format!("python3: {e}"))?;
+            let output = bare_python(baselines.python, baselines.harness, program)
+                .output()
+                .map_err(|e| format!("python3: {e}"))?;
             let stderr = String::from_utf8_lossy(&output.stderr);
             if !output.status.success() {
                 return Err(format!("python3 -I -S {}: {}", program.display(), stderr.trim()));
@@ -192,8 +200,8 @@ fn native_cpython(harness: &Path, program: &Path, iterations: usize) -> Result<O
 }
 
 /// `python3 -I -S HARNESS PROGRAM`: isolated, no site packages, as harnesses run programs.
-fn bare_python(harness: &Path, program: &Path) -> Command {
-    let mut command = Command::new("python3");
+fn bare_python(python: &Path, harness: &Path, program: &Path) -> Command {
+    let mut command = Command::new(python);
     command.args(["-I", "-S"]).arg(harness).arg(program);
     command
 }
@@ -211,13 +219,30 @@ fn timed(command: &mut Command, must_succeed: bool) -> Result<f64, String> {
     Ok(ms)
 }
 
-/// The machine's CPython, as the baseline is named.
-fn python_version() -> String {
-    Command::new("python3")
+/// The interpreter `python3` names, itself: a launcher on the way (pyenv's shim, a
+/// shell script, adds some 60 ms) is not part of a bare start.
+fn python_executable() -> Result<PathBuf, String> {
+    let output = Command::new("python3")
+        .args(["-I", "-S", "-c", "import sys; print(sys.executable)"])
+        .output()
+        .map_err(|e| format!("python3 (the baseline): {e}"))?;
+    let path = String::from_utf8_lossy(&output.stdout).trim().to_owned();
+    if !output.status.success() || path.is_empty() {
+        return Err(format!(
+            "python3 (the baseline) did not say where it is: {}",
+            String::from_utf8_lossy(&output.stderr).trim()
+        ));
+    }
+    Ok(PathBuf::from(path))
+}
+
+/// The baseline interpreter's name and version.
+fn python_version(python: &Path) -> String {
+    Command::new(python)
         .arg("--version")
         .output()
         .ok()
         .map(|output| String::from_utf8_lossy(&output.stdout).trim().to_owned())
         .filter(|version| !version.is_empty())
-        .map_or_else(|| "python3 not found".to_owned(), |version| format!("the baseline is {version}"))
+        .map_or_else(|| python.display().to_string(), |version| format!("{version} ({})", python.display()))
 }
