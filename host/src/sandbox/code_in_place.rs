@@ -2,7 +2,10 @@
 //! mortar binary (mapped read-only from the file), and wasmtime runs it there instead
 //! of copying it (tens of megabytes, each page faulted in and written) into memory of
 //! its own. wasmtime then leaves it to this hook to make a text section executable;
-//! for the code it compiles or loads itself it does the same as wasmtime's own.
+//! for the code it compiles or loads itself it does the same as wasmtime's own. Code in
+//! the binary stays executable once published: every engine of the process (tests, the
+//! MCP server, `eval --jobs`) runs the same pages, and one dropping its component must
+//! not take them from another.
 
 use std::sync::Arc;
 
@@ -15,14 +18,16 @@ use wasmtime::CustomCodeMemory;
 #[repr(C, align(65536))]
 pub struct Aligned<Bytes: ?Sized>(pub Bytes);
 
-/// Makes text sections executable (and writable again when wasmtime lets them go).
+/// Makes text sections executable (and, but for those in the binary, writable again
+/// when wasmtime lets them go).
 struct Protect {
     page_size: usize,
+    in_binary: &'static [&'static [u8]],
 }
 
-/// The hook for an engine's settings.
-pub fn hook() -> Arc<dyn CustomCodeMemory> {
-    Arc::new(Protect { page_size: rustix::param::page_size() })
+/// The hook for an engine's settings; `in_binary` is the code that lies in the binary.
+pub fn hook(in_binary: &'static [&'static [u8]]) -> Arc<dyn CustomCodeMemory> {
+    Arc::new(Protect { page_size: rustix::param::page_size(), in_binary })
 }
 
 impl CustomCodeMemory for Protect {
@@ -40,6 +45,9 @@ impl CustomCodeMemory for Protect {
     }
 
     fn unpublish_executable(&self, ptr: *const u8, len: usize) -> wasmtime::Result<()> {
+        if self.in_binary.iter().any(|bytes| bytes.as_ptr_range().contains(&ptr)) {
+            return Ok(());
+        }
         // SAFETY: as above; wasmtime guarantees no code runs from it any more.
         #[allow(unsafe_code)]
         unsafe { mprotect(ptr.cast_mut().cast(), len, MprotectFlags::READ | MprotectFlags::WRITE) }

@@ -16,6 +16,9 @@ use super::code_in_place::Aligned;
 static MONTY_PRECOMPILED: &Aligned<[u8]> = &Aligned(*include_bytes!(concat!(env!("OUT_DIR"), "/monty.cwasm")));
 static CPYTHON_PRECOMPILED: &Aligned<[u8]> = &Aligned(*include_bytes!(concat!(env!("OUT_DIR"), "/cpython.cwasm")));
 
+/// The precompiled code in the binary, for the code-memory hook.
+pub static PRECOMPILED_IN_BINARY: [&[u8]; 2] = [&MONTY_PRECOMPILED.0, &CPYTHON_PRECOMPILED.0];
+
 /// An interpreter that runs Python programs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]

@@ -178,7 +178,7 @@ impl Sandbox {
     /// costs; the interpreters are compiled for it on first use (and cached).
     pub fn with_fuel(cache_dir: Option<PathBuf>, fuel: bool) -> Result<Self, SandboxError> {
         let mut config = engine_config::config_with_fuel(fuel);
-        config.with_custom_code_memory(Some(code_in_place::hook()));
+        config.with_custom_code_memory(Some(code_in_place::hook(&interpreters::PRECOMPILED_IN_BINARY)));
         let engine = Engine::new(&config).map_err(|e| SandboxError::Engine(e.to_string()))?;
         start_epoch_ticker(&engine);
         let mut linker = Linker::new(&engine);
