@@ -95,6 +95,27 @@ mod tests {
     }
 
     #[test]
+    fn a_bare_python3_runs_a_reference_program_against_the_stubs_and_times_it() {
+        let folder = std::env::temp_dir().join(format!("mortar-stubs-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).expect("a temporary folder");
+        let harness = folder.join("with_stubs.py");
+        std::fs::write(&harness, python_harness()).expect("the harness is written");
+        let program = concat!(env!("CARGO_MANIFEST_DIR"), "/../tasks/01-brick-wall.py");
+        let output = std::process::Command::new("python3")
+            .args(["-I", "-S"])
+            .arg(&harness)
+            .arg(program)
+            .output()
+            .expect("python3 runs");
+        let _ = std::fs::remove_dir_all(&folder);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "{stderr}");
+        let ms: Option<f64> =
+            stderr.lines().find_map(|line| line.strip_prefix("exec_ms ")).and_then(|ms| ms.trim().parse().ok());
+        assert!(ms.is_some_and(|ms| ms > 0.0), "no time in {stderr:?}");
+    }
+
+    #[test]
     fn the_harness_defines_every_stub_as_python() {
         let harness = python_harness();
         assert!(harness.contains("def get_place_position(assembly_order, object_name):\n    return [0.4, 0.0, 0.3, 0.0, 3.141592653589793, 0.0]\n"));
