@@ -1,7 +1,8 @@
 //! The hostile corpus (tests/corpus/hostile/cases.toml): programs and inputs that try to
 //! escape, exhaust or confuse mortar, each with the classified outcome it must get. Every
 //! case runs as a user runs it (the `mortar` binary), and must end with its exit code
-//! (1: the program failed; 2: bad input), in under 25 s, with the host's peak memory
+//! (1: the program failed; 2: bad input), in under 25 s (45 s where a Rust program is
+//! built first: rustc, on 2 cores beside the other cases, takes most of it), with the host's peak memory
 //! under 1 GiB, and, where a run happened, with its report written.
 //!
 //! A case is one of:
@@ -31,6 +32,9 @@ use serde_json::Value;
 use crate::common::scripted_server::{Answer, ScriptedServer};
 
 const MAX_WALL: Duration = Duration::from_secs(25);
+/// The same for a case that builds a Rust program before it runs (the build has limits
+/// of its own; on a loaded 2-core machine it alone took 20–25 s).
+const MAX_WALL_WITH_BUILD: Duration = Duration::from_secs(45);
 /// When a command that hangs is killed, so that no case can hang the test machine.
 const KILL_AFTER: Duration = Duration::from_secs(60);
 const MAX_PEAK_MIB: f64 = 1024.0;
@@ -249,7 +253,14 @@ impl<'a> Expect<'a> {
 }
 
 /// Checks one outcome against the case's expectation; returns the problem, if any.
-fn judge(name: &str, outcome: &Outcome, expect: Expect<'_>, exit: i32, needs_report: bool) -> Option<String> {
+fn judge(
+    name: &str,
+    outcome: &Outcome,
+    expect: Expect<'_>,
+    exit: i32,
+    needs_report: bool,
+    max_wall: Duration,
+) -> Option<String> {
     let said = said(outcome);
     let mut problems = Vec::new();
     if outcome.killed {
@@ -258,7 +269,7 @@ fn judge(name: &str, outcome: &Outcome, expect: Expect<'_>, exit: i32, needs_rep
     if outcome.code != Some(exit) {
         problems.push(format!("exit {:?}, not {exit}", outcome.code));
     }
-    if outcome.elapsed >= MAX_WALL {
+    if outcome.elapsed >= max_wall {
         problems.push(format!("took {:?}", outcome.elapsed));
     }
     if outcome.peak_mib >= MAX_PEAK_MIB {
@@ -321,7 +332,8 @@ fn every_hostile_case_ends_classified_in_bounded_time_and_memory() {
                 let program = dir.join("program.py");
                 std::fs::write(&program, &source).unwrap();
                 let outcome = run_program(&dir, &task, &program, &["--python", &interpreter]);
-                judge(&format!("{name} ({interpreter})"), &outcome, Expect { all: &expect, any: &any }, exit, true)
+                let expect = Expect { all: &expect, any: &any };
+                judge(&format!("{name} ({interpreter})"), &outcome, expect, exit, true, MAX_WALL)
             }));
         }
     }
@@ -338,7 +350,8 @@ fn every_hostile_case_ends_classified_in_bounded_time_and_memory() {
                     std::fs::write(&program, &case.source).unwrap();
                 }
                 let outcome = run_program(&dir, &case.task, &program, &[]);
-                judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, case.exit == 1)
+                let max_wall = if extension == "rs" { MAX_WALL_WITH_BUILD } else { MAX_WALL };
+                judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, case.exit == 1, max_wall)
             }));
         }
     }
@@ -366,7 +379,7 @@ fn every_hostile_case_ends_classified_in_bounded_time_and_memory() {
                 }
                 _ => run_program(&dir, "tasks/00-pick-and-place.toml", &file, &[]),
             };
-            judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, case.exit == 1)
+            judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, case.exit == 1, MAX_WALL)
         }));
     }
     for case in corpus.reply {
@@ -383,7 +396,7 @@ fn every_hostile_case_ends_classified_in_bounded_time_and_memory() {
                 .arg("--llm-cache")
                 .arg(dir.join("llm"));
             let outcome = run(command, &dir.join("out/round-0/report.json"));
-            judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, false)
+            judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, false, MAX_WALL)
         }));
     }
     let (failures, count) = run_all(cases);
