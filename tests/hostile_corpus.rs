@@ -2,8 +2,8 @@
 //! escape, exhaust or confuse mortar, each with the classified outcome it must get. Every
 //! case runs as a user runs it (the `mortar` binary), and must end with its exit code
 //! (1: the program failed; 2: bad input), in under 25 s (45 s where a Rust program is
-//! built first: rustc, on 2 cores beside the other cases, takes most of it), with the host's peak memory
-//! under 1 GiB, and, where a run happened, with its report written.
+//! built first: rustc, on 2 cores beside the other cases, takes most of it), with the
+//! host's peak memory under 1 GiB, and, where a run happened, with its report written.
 //!
 //! A case is one of:
 //! - `[[python]]`: `source` run on `task` under each interpreter of `interpreters`;
