@@ -8,6 +8,7 @@ use rapier3d_f64::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d_f64::parry::query::{distance, intersection_test};
 use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
 
+use super::distance;
 use crate::geometry::{Transform, Vec3};
 use crate::robot::{Configuration, EffectorKind, Robot};
 use crate::sim::World;
@@ -316,58 +317,80 @@ pub fn first_contact(robot_bodies: &[Body], scene: &[Body]) -> Option<Contact> {
 }
 
 /// Measures how far the robot is from the scene; a sweep keeps one for all its samples,
-/// so that its working list is allocated once.
+/// so that its working list is allocated once and the nearest pair of one sample is
+/// tried first at the next.
 #[derive(Default)]
 pub struct Clearance {
-    /// Pairs (the distance of their boxes, robot part, scene body) still to measure.
+    /// Pairs (the squared distance of their boxes, robot part, scene body) still to
+    /// measure.
     candidates: Vec<(f64, usize, usize)>,
+    /// The pair (robot part, scene body) found nearest by the last measurement.
+    last_nearest: Option<(usize, usize)>,
 }
 
 impl Clearance {
     /// How far the robot's bodies are from the scene, at least, metres: 0 where two
-    /// touch. Every pair's boxes are measured first (nanoseconds each); the pair of
-    /// nearest boxes is measured exactly (microseconds), and then, nearest boxes first,
-    /// only the pairs whose boxes are nearer than the nearest bodies found so far: no
-    /// other pair can be nearer (a body lies inside its box), so this is the minimum
-    /// over every pair, for a handful of exact measurements.
+    /// touch. The pair nearest at the last sample is measured exactly first
+    /// (microseconds): between two samples the robot moves little, so it is still the
+    /// nearest or close to it. Then every pair's boxes are measured (nanoseconds each),
+    /// and, nearest boxes first, only the pairs whose boxes are nearer than the nearest
+    /// bodies found so far are measured exactly: no other pair can be nearer (a body
+    /// lies inside its box), so this is the minimum over every pair, for a handful of
+    /// exact measurements.
     pub fn measure(&mut self, robot_bodies: &[Body], scene: &[Body]) -> f64 {
+        let exact = |i: usize, j: usize| {
+            let (part, body) = (&robot_bodies[i], &scene[j]);
+            exact_distance(part, body, box_distance_squared(&part.aabb, &body.aabb).sqrt())
+        };
+        let last = self
+            .last_nearest
+            .filter(|&(i, j)| i < robot_bodies.len() && j < scene.len() && !exempt(&robot_bodies[i], &scene[j]));
+        let mut nearest = last.map_or(f64::INFINITY, |(i, j)| exact(i, j));
+        let mut nearest_pair = last;
         self.candidates.clear();
         for (i, part) in robot_bodies.iter().enumerate() {
             for (j, body) in scene.iter().enumerate() {
-                if !exempt(part, body) {
-                    self.candidates.push((box_distance(&part.aabb, &body.aabb), i, j));
+                if last == Some((i, j)) || exempt(part, body) {
+                    continue;
+                }
+                let squared = box_distance_squared(&part.aabb, &body.aabb);
+                if squared < nearest * nearest {
+                    self.candidates.push((squared, i, j));
                 }
             }
         }
-        let exact =
-            |&(between_boxes, i, j): &(f64, usize, usize)| exact_distance(&robot_bodies[i], &scene[j], between_boxes);
-        let pairs = &mut self.candidates;
-        let Some(first) = (0..pairs.len()).min_by(|&a, &b| pairs[a].0.total_cmp(&pairs[b].0)) else {
-            return f64::INFINITY;
-        };
-        let mut nearest = exact(&pairs.swap_remove(first));
-        pairs.retain(|pair| pair.0 < nearest);
-        pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        for pair in pairs.iter() {
-            if nearest == 0.0 || pair.0 >= nearest {
+        self.candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for &(squared, i, j) in &self.candidates {
+            if nearest == 0.0 || squared >= nearest * nearest {
                 break;
             }
-            nearest = nearest.min(exact(pair));
+            let measured = exact(i, j);
+            if measured < nearest {
+                nearest = measured;
+                nearest_pair = Some((i, j));
+            }
         }
+        self.last_nearest = nearest_pair;
         nearest
     }
 }
 
 /// The distance between two bodies (0 where they overlap); their boxes' distance if
 /// parry cannot measure the pair.
+/// An arm link against a box is measured in closed form (distance.rs), the rest by parry.
 fn exact_distance(part: &Body, body: &Body, between_boxes: f64) -> f64 {
+    if let (Solid::Capsule(capsule), Solid::Cuboid(cuboid)) = (&part.solid, &body.solid) {
+        let [a, b] = [capsule.segment.a, capsule.segment.b].map(|p| body.pose.inverse_transform_point(part.pose * p));
+        return (distance::segment_to_box(a, b, cuboid.half_extents) - capsule.radius).max(0.0);
+    }
     distance(&part.pose, part.shape(), &body.pose, body.shape())
         .map_or(between_boxes, |measured| measured.distance)
         .max(0.0)
 }
 
-/// The distance between two axis-aligned boxes (0 where they overlap).
-fn box_distance(a: &Aabb, b: &Aabb) -> f64 {
+/// The squared distance between two axis-aligned boxes (0 where they overlap): squared,
+/// so that the many pairs a measurement rules out cost no square root.
+fn box_distance_squared(a: &Aabb, b: &Aabb) -> f64 {
     let gap = |k: usize| (a.mins[k] - b.maxs[k]).max(b.mins[k] - a.maxs[k]).max(0.0);
-    (gap(0).powi(2) + gap(1).powi(2) + gap(2).powi(2)).sqrt()
+    gap(0).powi(2) + gap(1).powi(2) + gap(2).powi(2)
 }

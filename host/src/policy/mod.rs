@@ -5,6 +5,7 @@
 //! same points.
 
 pub mod collision;
+mod distance;
 pub mod sweep;
 
 use crate::action::{ActionError, ActionErrorKind};
