@@ -11,7 +11,7 @@ use rapier3d_f64::parry::shape::{Capsule, Cuboid, Shape};
 use super::distance;
 use crate::geometry::{Transform, Vec3};
 use crate::robot::{Configuration, EffectorKind, Robot};
-use crate::sim::World;
+use crate::sim::{FLOOR, World};
 
 /// Robot shapes are shrunk by this much, metres, so that resting contact (a brick set
 /// down on another, jaws closed on a piece) is not a collision; an overlap deeper than
@@ -35,6 +35,9 @@ pub struct Body {
     pub pose: Transform,
     solid: Solid,
     aabb: Aabb,
+    /// The floor, in the scene; a part standing on it (the arm's column, the wheeled
+    /// base), in the robot. Such a part and the floor are never tested.
+    grounded: bool,
 }
 
 /// A body's parry shape, held by value.
@@ -87,18 +90,22 @@ impl From<Outline> for Body {
             Form::Capsule { a, b, radius } => Solid::Capsule(Capsule::new(a, b, radius)),
             Form::Cuboid { half } => Solid::Cuboid(Cuboid::new(half)),
         };
-        Body::new(outline.name, outline.pose, solid)
+        let grounded = outline.name == ARM_COLUMN || outline.name == BASE;
+        Body::new(outline.name, outline.pose, solid, grounded)
     }
 }
 
 impl Body {
-    fn new(name: Cow<'static, str>, pose: Transform, solid: Solid) -> Self {
+    fn new(name: Cow<'static, str>, pose: Transform, solid: Solid, grounded: bool) -> Self {
         let aabb = solid.shape().compute_aabb(&pose);
-        Self { name, pose, solid, aabb }
+        Self { name, pose, solid, aabb, grounded }
     }
 
+    /// A box of the scene (the floor if so named).
     fn cuboid(name: impl Into<Cow<'static, str>>, pose: Transform, half_extents: Vec3) -> Self {
-        Self::new(name.into(), pose, Solid::Cuboid(Cuboid::new(half_extents)))
+        let name = name.into();
+        let grounded = name == FLOOR;
+        Self::new(name, pose, Solid::Cuboid(Cuboid::new(half_extents)), grounded)
     }
 
     fn shape(&self) -> &dyn Shape {
@@ -292,7 +299,7 @@ pub fn inside_box(robot_bodies: &[Body], center: Vec3, half: Vec3) -> Option<Str
 /// Whether a robot part and a scene body are never tested: the robot's column and its
 /// wheeled base stand on the floor.
 fn exempt(part: &Body, body: &Body) -> bool {
-    (part.name == ARM_COLUMN || part.name == BASE) && body.name == "floor"
+    part.grounded && body.grounded
 }
 
 /// Two bodies that touch: a robot part (its place in the robot's bodies, and its name)
@@ -348,13 +355,11 @@ impl Clearance {
         let mut nearest = last.map_or(f64::INFINITY, |(i, j)| exact(i, j));
         let mut nearest_pair = last;
         self.candidates.clear();
+        let within = nearest * nearest;
         for (i, part) in robot_bodies.iter().enumerate() {
             for (j, body) in scene.iter().enumerate() {
-                if last == Some((i, j)) || exempt(part, body) {
-                    continue;
-                }
                 let squared = box_distance_squared(&part.aabb, &body.aabb);
-                if squared < nearest * nearest {
+                if squared < within && !exempt(part, body) && last != Some((i, j)) {
                     self.candidates.push((squared, i, j));
                 }
             }
@@ -391,6 +396,5 @@ fn exact_distance(part: &Body, body: &Body, between_boxes: f64) -> f64 {
 /// The squared distance between two axis-aligned boxes (0 where they overlap): squared,
 /// so that the many pairs a measurement rules out cost no square root.
 fn box_distance_squared(a: &Aabb, b: &Aabb) -> f64 {
-    let gap = |k: usize| (a.mins[k] - b.maxs[k]).max(b.mins[k] - a.maxs[k]).max(0.0);
-    gap(0).powi(2) + gap(1).powi(2) + gap(2).powi(2)
+    (a.mins - b.maxs).max(b.mins - a.maxs).max(Vec3::ZERO).length_squared()
 }
