@@ -2,9 +2,12 @@
 //! boxes, a held piece as a kinematic body that follows the tool.
 //!
 //! Settings (chosen so that a three-row wall of 0.2 m bricks settles to well under
-//! 1 mm, see the tests in sim/mod.rs): a 1/500 s step, contacts stiffened to a 200 Hz natural
-//! frequency (rapier's default is 30 Hz, which lets stacks sag by millimetres),
-//! rapier's 4 solver iterations, friction 0.7, no restitution.
+//! 1 mm, see the tests in sim/mod.rs): a 1/250 s step solved in 6 substeps (rapier runs
+//! one per solver iteration, so the solver's cost follows substeps per simulated second;
+//! 1/500 s × 4 cost a third more for the same result within 0.06 mm on every task, and
+//! 1/250 s × 4 let the foam tower drift 0.5 mm), contacts stiffened to a 200 Hz natural
+//! frequency (rapier's default is 30 Hz, which lets stacks sag by millimetres), friction
+//! 0.7, no restitution. The rest windows are in seconds, so they do not follow the step.
 
 use rapier3d_f64::prelude::{
     ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
@@ -14,18 +17,21 @@ use rapier3d_f64::prelude::{
 use crate::geometry::{Transform, Vec3};
 
 /// Simulation step, seconds.
-pub const TIME_STEP_S: f64 = 1.0 / 500.0;
+pub const TIME_STEP_S: f64 = 1.0 / 250.0;
 const CONTACT_FREQUENCY_HZ: f64 = 200.0;
-const SOLVER_ITERATIONS: usize = 4;
+const SOLVER_ITERATIONS: usize = 6;
 const FRICTION: f64 = 0.7;
 
 /// Below these speeds (m/s, rad/s) a piece counts as at rest.
 const REST_LINEAR_SPEED: f64 = 1e-3;
 const REST_ANGULAR_SPEED: f64 = 1e-2;
-/// Steps in a row at rest before the world counts as settled.
-const REST_STEPS: usize = 25;
-/// Steps in a row at rest (0.2 s) that end the stability run early.
-const EQUILIBRIUM_STEPS: usize = 100;
+/// How long every piece must stay at rest before the world counts as settled, seconds.
+const REST_S: f64 = 0.05;
+/// How long at rest ends the stability run early, seconds.
+const EQUILIBRIUM_S: f64 = 0.2;
+/// [`REST_S`] and [`EQUILIBRIUM_S`] in steps.
+const REST_STEPS: usize = (REST_S / TIME_STEP_S + 0.5) as usize;
+const EQUILIBRIUM_STEPS: usize = (EQUILIBRIUM_S / TIME_STEP_S + 0.5) as usize;
 
 /// The physics of one run.
 pub struct Physics {
