@@ -97,7 +97,12 @@ impl From<Outline> for Body {
 
 impl Body {
     fn new(name: Cow<'static, str>, pose: Transform, solid: Solid, grounded: bool) -> Self {
-        let aabb = solid.shape().compute_aabb(&pose);
+        let aabb = match &solid {
+            // An arm link's capsule lies in the world frame (its pose is the identity):
+            // no transform to apply.
+            Solid::Capsule(capsule) if pose == Transform::IDENTITY => capsule.local_aabb(),
+            _ => solid.shape().compute_aabb(&pose),
+        };
         Self { name, pose, solid, aabb, grounded }
     }
 

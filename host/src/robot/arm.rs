@@ -188,7 +188,7 @@ impl Arm {
     pub fn solve(&self, flange: &Transform, near: &Joints) -> Result<Joints, ActionError> {
         let solutions = match &self.solver {
             Solver::ClosedForm(opw) => {
-                opw.inverse(flange, near).iter().map(|q| unwrap_near(q, near)).collect::<Vec<Joints>>()
+                opw.inverse(flange, near).into_iter().map(|q| unwrap_near(&q, near)).collect::<Vec<Joints>>()
             }
             Solver::Numeric { reach_m, shoulder_radius_m, shoulder_height_m } => {
                 let t = flange.translation;

@@ -107,7 +107,10 @@ impl OpwParameters {
         let shoulder_turn = b.atan2(nx1 + a1);
         let theta1 = [heading - shoulder_turn, heading + shoulder_turn - std::f64::consts::PI];
 
-        let mut arms: Vec<[f64; 3]> = Vec::new();
+        // At most four arm solutions and two wrists for each: fixed arrays, for an inverse
+        // solved at every point of every straight line.
+        let mut arms = [[0.0; 3]; 4];
+        let mut arm_count = 0;
         // Front solutions (θ1 = theta1[0]) use s1, back solutions use s2.
         for (t1, s, s_sq, lean) in
             [(theta1[0], s1, s1_sq, nx1.atan2(height)), (theta1[1], s2, s2_sq, -(nx1 + 2.0 * a1).atan2(height))]
@@ -118,34 +121,36 @@ impl OpwParameters {
                 continue;
             }
             let (alpha, gamma) = (cos2.acos(), cos3.acos());
-            arms.push([t1, -alpha + lean, gamma - psi3]);
-            arms.push([t1, alpha + lean, -gamma - psi3]);
+            arms[arm_count] = [t1, -alpha + lean, gamma - psi3];
+            arms[arm_count + 1] = [t1, alpha + lean, -gamma - psi3];
+            arm_count += 2;
         }
 
-        let mut solutions = Vec::new();
-        for [t1, t2, t3] in arms {
+        let mut solutions = Vec::with_capacity(2 * arm_count);
+        for &[t1, t2, t3] in &arms[..arm_count] {
             let forearm = Quat::from_rotation_z(t1) * Quat::from_rotation_y(t2 + t3);
             let m = Mat3::from_quat(forearm.inverse()) * rotation;
             // m = Rz(θ4)·Ry(θ5)·Rz(θ6)
             let (m02, m12, m22) = (m.z_axis.x, m.z_axis.y, m.z_axis.z);
             let (m20, m21) = (m.x_axis.z, m.y_axis.z);
             let s5 = (m02 * m02 + m12 * m12).sqrt();
-            let wrists: Vec<[f64; 3]> = if s5 < 1e-9 {
+            let wrists: [Option<[f64; 3]>; 2] = if s5 < 1e-9 {
                 // Wrist singularity: only θ4 + θ6 (or θ4 − θ6) is defined; keep θ4 where it is.
                 let t4 = self.model_angles(current)[3];
                 let (m00, m10) = (m.x_axis.x, m.x_axis.y);
-                if m22 > 0.0 {
-                    vec![[t4, 0.0, m10.atan2(m00) - t4]]
+                let wrist = if m22 > 0.0 {
+                    [t4, 0.0, m10.atan2(m00) - t4]
                 } else {
-                    vec![[t4, std::f64::consts::PI, t4 - (-m10).atan2(-m00)]]
-                }
+                    [t4, std::f64::consts::PI, t4 - (-m10).atan2(-m00)]
+                };
+                [Some(wrist), None]
             } else {
                 let t5 = s5.atan2(m22);
                 let t4 = m12.atan2(m02);
                 let t6 = m21.atan2(-m20);
-                vec![[t4, t5, t6], [t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI]]
+                [Some([t4, t5, t6]), Some([t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI])]
             };
-            for [t4, t5, t6] in wrists {
+            for [t4, t5, t6] in wrists.into_iter().flatten() {
                 solutions.push(self.joint_values(&[t1, t2, t3, t4, t5, t6]));
             }
         }
