@@ -42,8 +42,10 @@ pub fn check_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
 /// Sweeps a plan against the scene and the workspace. The way is checked continuously:
 /// from each checked configuration the next is as far on as the robot's clearance there
 /// allows, and never farther than the skin, by the motion bound of sweep.rs; so nothing
-/// the robot or its load passes is missed between two checks, however thin. Each check
-/// is charged to `work`. A refusal says where the motion was stopped.
+/// the robot or its load passes is missed between two checks, however thin. The bound
+/// adds up along the planner's points, so a check far from everything reaches past
+/// several of them. Each check is charged to `work`. A refusal says where the motion was
+/// stopped.
 pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMeter) -> Result<(), Refusal> {
     let Some(start) = plan.waypoints.first() else {
         return Ok(());
@@ -59,41 +61,78 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     };
     // How far the robot may move before the next check; the start is where it stands.
     let mut clearance = collision::Clearance::default();
-    let mut free = clearance.measure(&collision::robot_bodies(robot, start, world), &scene);
-    for (index, pair) in plan.waypoints.windows(2).enumerate() {
-        let (a, b) = (&pair[0], &pair[1]);
-        let length = bound.between(a, b);
-        let mut t = 0.0;
-        while t < 1.0 {
-            let step = free.max(collision::SKIN_M);
-            t = if length > 0.0 { (t + step / length).min(1.0) } else { 1.0 };
-            work.charge(1)?;
-            let config = sweep::interpolate(a, b, t);
-            let fraction = (index as f64 + t) * 100.0 / segments as f64;
-            let (bodies, tool) = collision::robot_bodies_and_tool(robot, &config, world);
-            if let Some(workspace) = &world.workspace
-                && let Err(error) = check_workspace(tool.translation, workspace, fraction)
-            {
-                return Err(Refusal { error, swept: swept_to(index, config), contact: None });
+    let (start_bodies, start_tool) = collision::robot_bodies_and_tool(robot, start, world);
+    let mut free = clearance.measure(&start_bodies, &scene);
+    // How far the robot may move and still be clear of everything, the tool inside the
+    // workspace: planner points within it need no check of their own.
+    let mut margin = free.min(workspace_margin(start_tool.translation, world.workspace.as_ref()));
+    let lengths: Vec<f64> = plan.waypoints.windows(2).map(|pair| bound.between(&pair[0], &pair[1])).collect();
+    let Some(last) = lengths.len().checked_sub(1) else {
+        return Ok(());
+    };
+    // Where the last check was: on the way from planner point `index` to the next, `t` of it.
+    let (mut index, mut t) = (0, 0.0);
+    loop {
+        let allowed = free.max(collision::SKIN_M);
+        if t == 0.0 && lengths[index] <= allowed {
+            // The next planner point is within reach: on to it, and past those after it
+            // while the whole way stays within the margin. What is passed so is no check
+            // the sweep would have refused, so the checks that remain refuse the same.
+            let mut way = lengths[index];
+            index += 1;
+            while index <= last && way + lengths[index] < margin {
+                way += lengths[index];
+                index += 1;
             }
-            free = clearance.measure(&bodies, &scene);
-            if free > 0.0 {
-                continue;
+            (index, t) = (index - 1, 1.0);
+        } else {
+            t = if lengths[index] > 0.0 { (t + allowed / lengths[index]).min(1.0) } else { 1.0 };
+        }
+        work.charge(1)?;
+        let config = sweep::interpolate(&plan.waypoints[index], &plan.waypoints[index + 1], t);
+        let fraction = (index as f64 + t) * 100.0 / segments as f64;
+        let (bodies, tool) = collision::robot_bodies_and_tool(robot, &config, world);
+        if let Some(workspace) = &world.workspace
+            && let Err(error) = check_workspace(tool.translation, workspace, fraction)
+        {
+            return Err(Refusal { error, swept: swept_to(index, config), contact: None });
+        }
+        free = clearance.measure(&bodies, &scene);
+        if free <= 0.0
+            && let Some(contact) = collision::first_contact(&bodies, &scene)
+        {
+            let tool = robot.tool_pose_at(&config);
+            let error = ActionError::new(
+                ActionErrorKind::Collision,
+                format!(
+                    "the {} would hit {} at {:.0}% of the motion (tool at [{:.3}, {:.3}, {:.3}]); protective stop, the robot did not move",
+                    contact.part, contact.obstacle, fraction, tool.x, tool.y, tool.z
+                ),
+            );
+            return Err(Refusal { error, swept: swept_to(index, config), contact: Some(contact) });
+        }
+        margin = free.min(workspace_margin(tool.translation, world.workspace.as_ref()));
+        if t >= 1.0 {
+            if index == last {
+                return Ok(());
             }
-            if let Some(contact) = collision::first_contact(&bodies, &scene) {
-                let tool = robot.tool_pose_at(&config);
-                let error = ActionError::new(
-                    ActionErrorKind::Collision,
-                    format!(
-                        "the {} would hit {} at {:.0}% of the motion (tool at [{:.3}, {:.3}, {:.3}]); protective stop, the robot did not move",
-                        contact.part, contact.obstacle, fraction, tool.x, tool.y, tool.z
-                    ),
-                );
-                return Err(Refusal { error, swept: swept_to(index, config), contact: Some(contact) });
-            }
+            (index, t) = (index + 1, 0.0);
         }
     }
-    Ok(())
+}
+
+/// How far the tool may go from `tool`, metres, before it leaves the workspace (as far
+/// past its faces as [`check_workspace`] lets it); no limit without one.
+fn workspace_margin(tool: Vec3, workspace: Option<&Workspace>) -> f64 {
+    workspace.map_or(f64::INFINITY, |workspace| {
+        let point = [tool.x, tool.y, tool.z];
+        (0..3)
+            .map(|k| {
+                (point[k] - (workspace.min[k] - WORKSPACE_TOLERANCE_M))
+                    .min(workspace.max[k] + WORKSPACE_TOLERANCE_M - point[k])
+            })
+            .fold(f64::INFINITY, f64::min)
+    })
 }
 
 /// How far past the workspace's faces the tool may stray between planned points, metres.
