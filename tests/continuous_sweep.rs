@@ -184,3 +184,14 @@ fn without_the_bar_in_the_way_both_moves_are_free() {
     cell.perform(Action::MoveTo(away), CallSite::default()).unwrap();
     cell.perform(Action::MoveJoints(lifted), CallSite::default()).unwrap();
 }
+
+#[test]
+fn far_from_everything_a_move_is_checked_at_fewer_points_than_the_planner_made() {
+    let task = task_with_bar_at("sparse", None);
+    let (cell, lifted) = holding_the_rod(&task);
+    let plan = straight(&cell, &lifted.raised(0.4));
+    let mut work = mortar::work::WorkMeter::unlimited();
+    mortar::policy::sweep_plan(&cell.robot, &plan, &cell.world, &mut work).unwrap();
+    let (checks, points) = (work.used() as usize, plan.waypoints.len());
+    assert!(checks > 0 && checks * 3 < points, "{checks} checks for {points} planner points");
+}
