@@ -385,9 +385,9 @@ impl Clearance {
     }
 }
 
-/// The distance between two bodies (0 where they overlap); their boxes' distance if
-/// parry cannot measure the pair.
-/// An arm link against a box is measured in closed form (distance.rs), the rest by parry.
+/// The distance between two bodies (0 where they overlap): an arm link against a box in
+/// closed form (distance.rs), the rest by parry (their boxes' distance if parry cannot
+/// measure the pair).
 fn exact_distance(part: &Body, body: &Body, between_boxes: f64) -> f64 {
     if let (Solid::Capsule(capsule), Solid::Cuboid(cuboid)) = (&part.solid, &body.solid) {
         let [a, b] = [capsule.segment.a, capsule.segment.b].map(|p| body.pose.inverse_transform_point(part.pose * p));

@@ -4,10 +4,11 @@
 //! Settings (chosen so that a three-row wall of 0.2 m bricks settles to well under
 //! 1 mm, see the tests in sim/mod.rs): a 1/250 s step solved in 6 substeps (rapier runs
 //! one per solver iteration, so the solver's cost follows substeps per simulated second;
-//! 1/500 s × 4 cost a third more for the same result within 0.06 mm on every task, and
-//! 1/250 s × 4 let the foam tower drift 0.5 mm), contacts stiffened to a 200 Hz natural
-//! frequency (rapier's default is 30 Hz, which lets stacks sag by millimetres), friction
-//! 0.7, no restitution. The rest windows are in seconds, so they do not follow the step.
+//! 1/500 s × 4 took a third longer on the foam tower for the same result within 0.06 mm
+//! on every task, 1/250 s × 4 let the foam tower drift 0.5 mm), contacts stiffened to a
+//! 200 Hz natural frequency (rapier's default is 30 Hz, which lets stacks sag by
+//! millimetres), friction 0.7, no restitution. The rest windows are in seconds, so they
+//! do not follow the step.
 
 use rapier3d_f64::prelude::{
     ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
