@@ -224,3 +224,21 @@ fn the_suite_runs_every_reference_program_and_all_meet_their_task() {
         .count();
     assert!(text.contains(&format!("{tasks} tasks, {tasks} met, 0 failed")), "{text}");
 }
+
+#[test]
+fn the_suite_on_several_workers_prints_what_one_prints_in_the_same_order() {
+    let dir = crate::common::root().join("tasks").display().to_string();
+    // Every column but the last (each task's wall time).
+    let lines = |jobs: &str| {
+        let output = mortar(&["suite", &dir, "--jobs", jobs]);
+        assert_eq!(output.status.code(), Some(0), "{}{}", stdout(&output), stderr(&output));
+        stdout(&output)
+            .lines()
+            .filter(|line| !line.contains(" tasks, "))
+            .map(|line| line.rsplit_once(' ').map_or(line, |(columns, _)| columns).trim_end().to_string())
+            .collect::<Vec<_>>()
+    };
+    let one = lines("1");
+    assert!(one.len() > 10 && one[1].starts_with("00-pick-and-place"), "{one:?}");
+    assert_eq!(one, lines("3"));
+}

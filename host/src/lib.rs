@@ -36,3 +36,4 @@ pub mod sim;
 pub mod task;
 pub mod terminal;
 pub mod work;
+pub mod workers;

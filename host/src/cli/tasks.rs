@@ -25,6 +25,10 @@ pub struct SuiteArgs {
     dir: PathBuf,
     #[command(flatten)]
     sandbox: SandboxArgs,
+    /// Tasks run at once, on worker threads sharing the engine (default: one per core);
+    /// the reports are the same as with one, the wall time of each task is not.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    jobs: Option<u16>,
 }
 
 #[derive(Args)]
@@ -81,19 +85,14 @@ pub fn suite(args: &SuiteArgs) -> ExitCode {
     };
     println!("{:<22} {:>6} {:>8} {:>10} {:>9}", "task", "recall", "errors", "working s", "wall ms");
     let started = std::time::Instant::now();
-    let (mut failed, mut broken) = (0, 0);
-    for path in &paths {
+    let run_one = |path: &PathBuf| -> Result<SuiteLine, ExitCode> {
         let loaded = Task::load(path).map_err(|e| e.to_string()).and_then(|task| {
             let program = Program::load(&task.reference_program()).map_err(|e| e.to_string())?;
             Ok((task, program))
         });
         let (task, program) = match loaded {
             Ok(loaded) => loaded,
-            Err(error) => {
-                broken += 1;
-                eprintln!("error: {error}");
-                continue;
-            }
+            Err(error) => return Ok(SuiteLine::Broken(error)),
         };
         let task_started = std::time::Instant::now();
         let rust = crate::rust_build::RustBuilder::for_sandbox(&sandbox);
@@ -104,13 +103,9 @@ pub fn suite(args: &SuiteArgs) -> ExitCode {
             limits: args.sandbox.limits(),
             python: args.sandbox.python,
         };
-        let run = match run::run_with(&setup, task, program) {
-            Ok(run) => run,
-            Err(error) => return bad_input(format!("internal: {error}")),
-        };
+        let run = run::run_with(&setup, task, program).map_err(|error| bad_input(format!("internal: {error}")))?;
         let report = run.report();
-        failed += usize::from(!report.task_met());
-        println!(
+        let line = format!(
             "{:<22} {:>6.2} {:>8} {:>10.1} {:>9.1}",
             report.task,
             report.condition_recall,
@@ -118,6 +113,23 @@ pub fn suite(args: &SuiteArgs) -> ExitCode {
             report.working_time_s,
             task_started.elapsed().as_secs_f64() * 1000.0
         );
+        Ok(if report.task_met() { SuiteLine::Met(line) } else { SuiteLine::Unmet(line) })
+    };
+    let workers = args.jobs.map_or_else(crate::workers::cores, usize::from);
+    let (mut failed, mut broken) = (0, 0);
+    for outcome in crate::workers::map_in_order(&paths, workers, run_one) {
+        match outcome {
+            Ok(SuiteLine::Met(line)) => println!("{line}"),
+            Ok(SuiteLine::Unmet(line)) => {
+                failed += 1;
+                println!("{line}");
+            }
+            Ok(SuiteLine::Broken(error)) => {
+                broken += 1;
+                eprintln!("error: {error}");
+            }
+            Err(code) => return code,
+        }
     }
     println!(
         "{} tasks, {} met, {failed} failed, in {:.0} ms",
@@ -130,6 +142,13 @@ pub fn suite(args: &SuiteArgs) -> ExitCode {
         (0, _) => ExitCode::from(EXIT_FAILED),
         _ => ExitCode::from(EXIT_BAD_INPUT),
     }
+}
+
+/// What `suite` prints for one task: its line, met or not, or why its files did not load.
+enum SuiteLine {
+    Met(String),
+    Unmet(String),
+    Broken(String),
 }
 
 /// Checks one task: exit 0 when nothing is wrong, 1 with the problems listed, 2 when
