@@ -13,8 +13,8 @@ mod svg;
 pub mod tables;
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex, PoisonError};
 
 use clap::ValueEnum;
 use serde::{Deserialize, Serialize};
@@ -200,31 +200,22 @@ impl EvalPlan {
             .map(|(_, cell)| cell)
             .collect();
         let connections = Arc::new(ConnectionLimit::new(self.max_connections));
-        let next = AtomicUsize::new(0);
         let done = AtomicUsize::new(0);
-        let slots: Mutex<Vec<Option<Result<CellResult, EvalError>>>> =
-            Mutex::new(std::iter::repeat_with(|| None).take(cells.len()).collect());
         let failed = AtomicBool::new(false);
-        std::thread::scope(|scope| {
-            for _ in 0..self.jobs.clamp(1, cells.len().max(1)) {
-                scope.spawn(|| {
-                    while !failed.load(Ordering::SeqCst) {
-                        let index = next.fetch_add(1, Ordering::SeqCst);
-                        let Some(cell) = cells.get(index) else { break };
-                        let result = self.run_cell(sandbox, *cell, &connections);
-                        match &result {
-                            Ok(result) => progress(done.fetch_add(1, Ordering::SeqCst) + 1, cells.len(), result),
-                            Err(_) => failed.store(true, Ordering::SeqCst),
-                        }
-                        if let Some(slot) = slots.lock().unwrap_or_else(PoisonError::into_inner).get_mut(index) {
-                            *slot = Some(result);
-                        }
-                    }
-                });
+        // Once a cell fails, the cells not yet begun are skipped (None).
+        let slots = crate::workers::map_in_order(&cells, self.jobs, |cell| {
+            if failed.load(Ordering::SeqCst) {
+                return None;
             }
+            let result = self.run_cell(sandbox, *cell, &connections);
+            match &result {
+                Ok(result) => progress(done.fetch_add(1, Ordering::SeqCst) + 1, cells.len(), result),
+                Err(_) => failed.store(true, Ordering::SeqCst),
+            }
+            Some(result)
         });
         let mut results = Vec::with_capacity(cells.len());
-        for slot in slots.into_inner().unwrap_or_else(PoisonError::into_inner) {
+        for slot in slots {
             match slot {
                 Some(result) => results.push(result?),
                 // A worker stopped early because another cell failed: that error is

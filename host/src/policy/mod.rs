@@ -124,28 +124,25 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
 /// How far the tool may go from `tool`, metres, before it leaves the workspace (as far
 /// past its faces as [`check_workspace`] lets it); no limit without one.
 fn workspace_margin(tool: Vec3, workspace: Option<&Workspace>) -> f64 {
-    workspace.map_or(f64::INFINITY, |workspace| {
-        let point = [tool.x, tool.y, tool.z];
-        (0..3)
-            .map(|k| {
-                (point[k] - (workspace.min[k] - WORKSPACE_TOLERANCE_M))
-                    .min(workspace.max[k] + WORKSPACE_TOLERANCE_M - point[k])
-            })
-            .fold(f64::INFINITY, f64::min)
-    })
+    workspace
+        .map_or(f64::INFINITY, |workspace| (0..3).map(|k| room_along(tool, workspace, k)).fold(f64::INFINITY, f64::min))
 }
 
 /// How far past the workspace's faces the tool may stray between planned points, metres.
 const WORKSPACE_TOLERANCE_M: f64 = 0.001;
 
+/// How far the tool may go along axis `k` before it is farther past a face of the
+/// workspace than the tolerance; below 0 where it already is.
+fn room_along(tool: Vec3, workspace: &Workspace, k: usize) -> f64 {
+    let x = tool[k];
+    (x - (workspace.min[k] - WORKSPACE_TOLERANCE_M)).min(workspace.max[k] + WORKSPACE_TOLERANCE_M - x)
+}
+
 /// Refuses a tool centre point outside the task's workspace box.
 fn check_workspace(tool: Vec3, workspace: &Workspace, fraction: f64) -> Result<(), ActionError> {
-    let point = [tool.x, tool.y, tool.z];
     // Between the planner's points the tool strays micrometres off its line: a motion
     // along the fence's edge is not leaving it.
-    let axis = (0..3).find(|&k| {
-        point[k] < workspace.min[k] - WORKSPACE_TOLERANCE_M || point[k] > workspace.max[k] + WORKSPACE_TOLERANCE_M
-    });
+    let axis = (0..3).find(|&k| room_along(tool, workspace, k) < 0.0);
     match axis {
         None => Ok(()),
         Some(k) => Err(ActionError::new(
@@ -153,7 +150,7 @@ fn check_workspace(tool: Vec3, workspace: &Workspace, fraction: f64) -> Result<(
             format!(
                 "the tool would leave the workspace at {fraction:.0}% of the motion: {} = {:.3} m, the workspace spans {} to {} m; the robot did not move",
                 ["X", "Y", "Z"][k],
-                point[k],
+                tool[k],
                 workspace.min[k],
                 workspace.max[k]
             ),
