@@ -8,7 +8,7 @@ use std::path::Path;
 use wasmtime::Engine;
 
 use crate::engine_config;
-use crate::support::{digest, fail, write_atomically};
+use mortar_interpreters::support::{digest, fail, write_atomically};
 
 pub fn engine() -> Engine {
     Engine::new(&engine_config::config()).unwrap_or_else(|error| fail(&format!("cannot set up wasmtime: {error}")))

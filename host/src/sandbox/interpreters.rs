@@ -1,7 +1,8 @@
 //! The built-in Python interpreters, Monty and CPython, embedded in the binary by the
-//! build (host/build): precompiled for the engine that runs them, so that a run never
-//! compiles them and never reads executable code from a folder someone else could
-//! write; and as wasm, compiled only where the precompiled code does not fit this CPU.
+//! build (guests/interpreters builds them, host/build precompiles them for the engine
+//! that runs them), so that a run never compiles them and never reads executable code
+//! from a folder someone else could write; and as wasm, compiled only where the
+//! precompiled code does not fit this CPU.
 
 use serde::{Deserialize, Serialize};
 use wasmtime::Engine;
