@@ -40,8 +40,12 @@ fn build_in(crate_dir: &Path, example: Option<&str>) -> Vec<u8> {
         .current_dir(crate_dir)
         .args(["build", "--release", "--target", "wasm32-wasip2", "--quiet"])
         .env("CARGO_TARGET_DIR", &target)
+        // As a plugin author builds it: no flags or lints meant for mortar's own crates
+        // (CI compiles those through clippy's driver).
         .env_remove("RUSTFLAGS")
-        .env_remove("CARGO_ENCODED_RUSTFLAGS");
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .env_remove("RUSTC_WORKSPACE_WRAPPER")
+        .env_remove("CLIPPY_ARGS");
     if let Some(example) = example {
         command.args(["--example", example]);
     }
