@@ -43,7 +43,14 @@ refuse('viewer.css', css, [/<\/style/i]);
 refuse('THREE_LICENSE.txt', license, [/-->/, /--!>/, /<!--/]);
 if (/\/(home|root|tmp|work|Users)\//.test(script)) throw new Error('viewer.js names an absolute path');
 
-await writeFile(join(dist, 'viewer.js'), script);
-await writeFile(join(dist, 'viewer.css'), css);
-await writeFile(join(dist, 'THREE_LICENSE.txt'), license);
+// A file whose bytes are already these is left as it is: the Rust host inlines these
+// files, so a new modification time alone would make cargo compile it again.
+const writeIfChanged = async (name, text) => {
+  const path = join(dist, name);
+  const old = await readFile(path, 'utf8').catch(() => null);
+  if (old !== text) await writeFile(path, text);
+};
+await writeIfChanged('viewer.js', script);
+await writeIfChanged('viewer.css', css);
+await writeIfChanged('THREE_LICENSE.txt', license);
 console.log(`dist/viewer.js ${script.length} bytes, dist/viewer.css ${css.length} bytes`);
