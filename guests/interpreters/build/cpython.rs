@@ -28,9 +28,10 @@ pub fn build(root: &Path, guest_dir: &Path) -> Option<Vec<u8>> {
     }
     let glue = root.join("guests/cpython");
     let wit = root.join("wit");
-    let inputs: Vec<(String, Vec<u8>)> = files_under(&glue)
-        .into_iter()
-        .map(|(path, bytes)| (format!("glue/{path}"), bytes))
+    let glue_files = files_under(&glue);
+    let inputs: Vec<(String, Vec<u8>)> = glue_files
+        .iter()
+        .map(|(path, bytes)| (format!("glue/{path}"), bytes.clone()))
         .chain(files_under(&wit).into_iter().map(|(path, bytes)| (format!("wit/{path}"), bytes)))
         .collect();
     let key = digest(
@@ -44,6 +45,7 @@ pub fn build(root: &Path, guest_dir: &Path) -> Option<Vec<u8>> {
     }
     let tool = install_tool(guest_dir);
     let shim = build_shim(&glue.join("build/fixed_random.c"), &work);
+    let glue_copy = copy_glue(&glue_files, &work.join(format!("glue-{key}")));
     say("packaging CPython with the guest glue (componentize-py, about 15 s)");
     let temporary = work.join(format!("building-{}.wasm", std::process::id()));
     let status = Command::new(&tool)
@@ -52,7 +54,7 @@ pub fn build(root: &Path, guest_dir: &Path) -> Option<Vec<u8>> {
         .arg("-d")
         .arg(&wit)
         .args(["-w", WORLD, "componentize", "app", "-p"])
-        .arg(&glue)
+        .arg(&glue_copy)
         .arg("-o")
         .arg(&temporary)
         .status();
@@ -64,10 +66,27 @@ pub fn build(root: &Path, guest_dir: &Path) -> Option<Vec<u8>> {
     let bytes = std::fs::read(&temporary)
         .unwrap_or_else(|error| fail(&format!("cannot read {}: {error}", temporary.display())));
     let _ = std::fs::remove_file(&temporary);
+    let _ = std::fs::remove_dir_all(&glue_copy);
     if let Err(error) = write_atomically(&component, &bytes) {
         fail(&format!("cannot write {}: {error}", component.display()));
     }
     Some(bytes)
+}
+
+/// Writes the glue's files (without `__pycache__`) to `copy`, which componentize-py then
+/// packages: the interpreter it runs writes bytecode beside the modules it imports, and
+/// in guests/cpython that would change the files this build reruns on, so that the next
+/// cargo would run it again and compile the host anew.
+fn copy_glue(files: &[(String, Vec<u8>)], copy: &Path) -> PathBuf {
+    let _ = std::fs::remove_dir_all(copy);
+    for (relative, bytes) in files {
+        let path = copy.join(relative);
+        let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|()| std::fs::write(&path, bytes));
+        if let Err(error) = written {
+            fail(&format!("cannot write {}: {error}", path.display()));
+        }
+    }
+    copy.to_path_buf()
 }
 
 /// componentize-py in a virtual environment of its own, installed from PyPI once.
