@@ -63,7 +63,14 @@ impl Pose {
 /// An angle wrapped to [-π, π].
 pub fn wrap_angle(angle: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
-    let wrapped = angle.rem_euclid(two_pi);
+    // Within a turn either way, `rem_euclid` is this (the remainder of a smaller
+    // dividend is the dividend itself), without its call to fmod: the inverse
+    // kinematics wraps every joint of every candidate.
+    let wrapped = match angle {
+        a if a.abs() < two_pi && a < 0.0 => a + two_pi,
+        a if a.abs() < two_pi => a,
+        a => a.rem_euclid(two_pi),
+    };
     if wrapped > std::f64::consts::PI { wrapped - two_pi } else { wrapped }
 }
 
@@ -137,5 +144,30 @@ impl Pose {
     /// The angle between this pose's orientation and `other`'s, radians.
     pub fn rotation_angle_to(&self, other: &Pose) -> f64 {
         self.rotation().angle_between(other.rotation())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The wrap as `rem_euclid` alone computes it.
+    fn wrapped_by_rem_euclid(angle: f64) -> f64 {
+        let wrapped = angle.rem_euclid(std::f64::consts::TAU);
+        if wrapped > std::f64::consts::PI { wrapped - std::f64::consts::TAU } else { wrapped }
+    }
+
+    #[test]
+    fn the_wrap_within_a_turn_is_bit_for_bit_the_remainders() {
+        let tau = std::f64::consts::TAU;
+        let mut angles =
+            vec![0.0, -0.0, tau, -tau, std::f64::consts::PI, -std::f64::consts::PI, 1e-300, -1e-300, 40.0, -40.0];
+        angles.extend([tau, -tau, std::f64::consts::PI].iter().flat_map(|a: &f64| [a.next_up(), a.next_down()]));
+        angles.extend((0..20_000).map(|i| (i as f64 - 10_000.0) * 1.234_567e-3));
+        for angle in angles {
+            let (fast, reference) = (wrap_angle(angle), wrapped_by_rem_euclid(angle));
+            assert_eq!(fast.to_bits(), reference.to_bits(), "{angle:e}: {fast:e} against {reference:e}");
+        }
+        assert!(wrap_angle(f64::NAN).is_nan() && wrap_angle(f64::INFINITY).is_nan());
     }
 }

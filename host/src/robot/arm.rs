@@ -186,42 +186,36 @@ impl Arm {
     /// The joints within limits that put the flange at `flange` (relative to the arm's
     /// base), nearest to `near`.
     pub fn solve(&self, flange: &Transform, near: &Joints) -> Result<Joints, ActionError> {
-        let solutions = match &self.solver {
+        let mut nearest = Nearest { arm: self, near, within: None, outside: None };
+        match &self.solver {
             Solver::ClosedForm(opw) => {
-                opw.inverse(flange, near).into_iter().map(|q| unwrap_near(&q, near)).collect::<Vec<Joints>>()
+                let arms = opw.arm_solutions(flange);
+                for arm in arms.each() {
+                    // A wrist changes joints 4–6 only: an arm solution whose first three
+                    // joints are already no nearer than the best so far has nothing to offer.
+                    let first_three: [f64; 3] =
+                        std::array::from_fn(|i| unwrap_one(opw.joint_value(i, arm[i]), near[i]));
+                    if nearest.cannot_improve(&first_three) {
+                        continue;
+                    }
+                    for candidate in opw.wrist_solutions(&arms, arm, near).into_iter().flatten() {
+                        nearest.offer(unwrap_near(&candidate, near));
+                    }
+                }
             }
             Solver::Numeric { reach_m, shoulder_radius_m, shoulder_height_m } => {
                 let t = flange.translation;
                 let from_circle = (t.x.hypot(t.y) - shoulder_radius_m).hypot(t.z - shoulder_height_m);
-                if from_circle > *reach_m {
-                    Vec::new()
-                } else {
-                    numeric_ik::solutions(&self.chain, flange, near, &self.home, |q| self.within_limits(q))
+                if from_circle <= *reach_m {
+                    for candidate in
+                        numeric_ik::solutions(&self.chain, flange, near, &self.home, |q| self.within_limits(q))
+                    {
+                        nearest.offer(candidate);
+                    }
                 }
             }
-        };
-        let mut best: Option<(f64, Joints)> = None;
-        let mut nearest_violation: Option<(f64, Joints)> = None;
-        if solutions.is_empty() {
-            return Err(ActionError::new(ActionErrorKind::Unreachable, "out of the arm's reach in that orientation"));
         }
-        for candidate in solutions {
-            let distance: f64 = candidate.iter().zip(near).map(|(a, b)| (a - b).powi(2)).sum();
-            let slot = if self.within_limits(&candidate) { &mut best } else { &mut nearest_violation };
-            if slot.as_ref().is_none_or(|(d, _)| distance < *d) {
-                *slot = Some((distance, candidate));
-            }
-        }
-        match (best, nearest_violation) {
-            (Some((_, joints)), _) => Ok(joints),
-            (None, violation) => Err(ActionError::new(
-                ActionErrorKind::LimitExceeded,
-                format!(
-                    "every arm configuration that reaches it breaks a joint limit: {}",
-                    violation.and_then(|(_, q)| self.limit_violation(&q)).unwrap_or_default()
-                ),
-            )),
-        }
+        nearest.chosen()
     }
 
     /// The first joint outside its limits.
@@ -312,7 +306,62 @@ impl Arm {
 /// Each angle moved by whole turns to lie nearest `near` (joints with more than a turn
 /// of range can reach the same pose several ways).
 fn unwrap_near(q: &Joints, near: &Joints) -> Joints {
-    std::array::from_fn(|i| near[i] + wrap_angle(q[i] - near[i]))
+    std::array::from_fn(|i| unwrap_one(q[i], near[i]))
+}
+
+/// One angle moved by whole turns to lie nearest `near`.
+fn unwrap_one(angle: f64, near: f64) -> f64 {
+    near + wrap_angle(angle - near)
+}
+
+/// The sum of squared differences of the joints `a` and `b` have (the shorter's count):
+/// on a prefix of two solutions' joints it never exceeds their whole sum, as every
+/// term is non-negative and added in the same order.
+fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| (a - b).powi(2)).sum()
+}
+
+/// The inverse kinematics' choice: the candidate nearest `near` within the joint limits,
+/// and, for the error when there is none, the nearest outside them. Ties keep the
+/// candidate offered first.
+struct Nearest<'a> {
+    arm: &'a Arm,
+    near: &'a Joints,
+    within: Option<(f64, Joints)>,
+    outside: Option<(f64, Joints)>,
+}
+
+impl Nearest<'_> {
+    fn offer(&mut self, candidate: Joints) {
+        let distance = squared_distance(&candidate, self.near);
+        let slot = if self.arm.within_limits(&candidate) { &mut self.within } else { &mut self.outside };
+        if slot.as_ref().is_none_or(|(d, _)| distance < *d) {
+            *slot = Some((distance, candidate));
+        }
+    }
+
+    /// Whether no candidate that starts with the joint values `prefix` can be chosen:
+    /// one within limits is already at least that near (and the nearest outside the
+    /// limits only matters when none is within them).
+    fn cannot_improve(&self, prefix: &[f64]) -> bool {
+        self.within.as_ref().is_some_and(|(d, _)| squared_distance(prefix, self.near) >= *d)
+    }
+
+    fn chosen(self) -> Result<Joints, ActionError> {
+        match (self.within, self.outside) {
+            (Some((_, joints)), _) => Ok(joints),
+            (None, None) => {
+                Err(ActionError::new(ActionErrorKind::Unreachable, "out of the arm's reach in that orientation"))
+            }
+            (None, Some((_, violation))) => Err(ActionError::new(
+                ActionErrorKind::LimitExceeded,
+                format!(
+                    "every arm configuration that reaches it breaks a joint limit: {}",
+                    self.arm.limit_violation(&violation).unwrap_or_default()
+                ),
+            )),
+        }
+    }
 }
 
 /// The frames of a chain arm: its joints' origins, the elbow's end at joint 4 and the

@@ -49,8 +49,13 @@ impl OpwParameters {
         std::array::from_fn(|i| self.signs[i] * q[i] - self.offsets_deg[i].to_radians())
     }
 
+    /// The robot's value of joint `i` for model angle `theta`.
+    pub fn joint_value(&self, i: usize, theta: f64) -> f64 {
+        self.signs[i] * (theta + self.offsets_deg[i].to_radians())
+    }
+
     fn joint_values(&self, theta: &Joints) -> Joints {
-        std::array::from_fn(|i| self.signs[i] * (theta[i] + self.offsets_deg[i].to_radians()))
+        std::array::from_fn(|i| self.joint_value(i, theta[i]))
     }
 
     /// The flange pose (origin at the flange face, Z out of it) for joints `q`,
@@ -88,13 +93,22 @@ impl OpwParameters {
     /// in no particular order; none if the pose is out of reach. Joint limits are not
     /// applied here.
     pub fn inverse(&self, flange: &Transform, current: &Joints) -> Vec<Joints> {
+        let arms = self.arm_solutions(flange);
+        arms.each().flat_map(|arm| self.wrist_solutions(&arms, arm, current).into_iter().flatten()).collect()
+    }
+
+    /// The first half of the inverse: the model angles of joints 1–3 of every solution
+    /// that puts the wrist centre where `flange` needs it (at most four). Split from the
+    /// wrists so that a caller can skip the wrists of an arm solution it cannot use.
+    pub fn arm_solutions(&self, flange: &Transform) -> ArmSolutions {
         let rotation = Mat3::from_quat(flange.rotation);
+        let mut solutions = ArmSolutions { rotation, arms: [[0.0; 3]; 4], count: 0 };
         let tool_z = rotation.z_axis;
         let c = flange.translation - tool_z * self.c4;
         let (a1, a2, b, c1, c2, c3) = (self.a1, self.a2, self.b, self.c1, self.c2, self.c3);
         let horizontal = c.x * c.x + c.y * c.y - b * b;
         if horizontal < 0.0 {
-            return Vec::new();
+            return solutions;
         }
         let nx1 = horizontal.sqrt() - a1;
         let height = c.z - c1;
@@ -107,10 +121,6 @@ impl OpwParameters {
         let shoulder_turn = b.atan2(nx1 + a1);
         let theta1 = [heading - shoulder_turn, heading + shoulder_turn - std::f64::consts::PI];
 
-        // At most four arm solutions and two wrists for each: fixed arrays, for an inverse
-        // solved at every point of every straight line.
-        let mut arms = [[0.0; 3]; 4];
-        let mut arm_count = 0;
         // Front solutions (θ1 = theta1[0]) use s1, back solutions use s2.
         for (t1, s, s_sq, lean) in
             [(theta1[0], s1, s1_sq, nx1.atan2(height)), (theta1[1], s2, s2_sq, -(nx1 + 2.0 * a1).atan2(height))]
@@ -121,40 +131,58 @@ impl OpwParameters {
                 continue;
             }
             let (alpha, gamma) = (cos2.acos(), cos3.acos());
-            arms[arm_count] = [t1, -alpha + lean, gamma - psi3];
-            arms[arm_count + 1] = [t1, alpha + lean, -gamma - psi3];
-            arm_count += 2;
-        }
-
-        let mut solutions = Vec::with_capacity(2 * arm_count);
-        for &[t1, t2, t3] in &arms[..arm_count] {
-            let forearm = Quat::from_rotation_z(t1) * Quat::from_rotation_y(t2 + t3);
-            let m = Mat3::from_quat(forearm.inverse()) * rotation;
-            // m = Rz(θ4)·Ry(θ5)·Rz(θ6)
-            let (m02, m12, m22) = (m.z_axis.x, m.z_axis.y, m.z_axis.z);
-            let (m20, m21) = (m.x_axis.z, m.y_axis.z);
-            let s5 = (m02 * m02 + m12 * m12).sqrt();
-            let wrists: [Option<[f64; 3]>; 2] = if s5 < 1e-9 {
-                // Wrist singularity: only θ4 + θ6 (or θ4 − θ6) is defined; keep θ4 where it is.
-                let t4 = self.model_angles(current)[3];
-                let (m00, m10) = (m.x_axis.x, m.x_axis.y);
-                let wrist = if m22 > 0.0 {
-                    [t4, 0.0, m10.atan2(m00) - t4]
-                } else {
-                    [t4, std::f64::consts::PI, t4 - (-m10).atan2(-m00)]
-                };
-                [Some(wrist), None]
-            } else {
-                let t5 = s5.atan2(m22);
-                let t4 = m12.atan2(m02);
-                let t6 = m21.atan2(-m20);
-                [Some([t4, t5, t6]), Some([t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI])]
-            };
-            for [t4, t5, t6] in wrists.into_iter().flatten() {
-                solutions.push(self.joint_values(&[t1, t2, t3, t4, t5, t6]));
-            }
+            let count = solutions.count;
+            solutions.arms[count] = [t1, -alpha + lean, gamma - psi3];
+            solutions.arms[count + 1] = [t1, alpha + lean, -gamma - psi3];
+            solutions.count += 2;
         }
         solutions
+    }
+
+    /// The second half of the inverse: the joint values of the two wrists of arm
+    /// solution `arm` (model angles of joints 1–3), or of the one wrist at a wrist
+    /// singularity, where joint 4 stays where it is in `current`.
+    pub fn wrist_solutions(&self, arms: &ArmSolutions, arm: [f64; 3], current: &Joints) -> [Option<Joints>; 2] {
+        let [t1, t2, t3] = arm;
+        let forearm = Quat::from_rotation_z(t1) * Quat::from_rotation_y(t2 + t3);
+        let m = Mat3::from_quat(forearm.inverse()) * arms.rotation;
+        // m = Rz(θ4)·Ry(θ5)·Rz(θ6)
+        let (m02, m12, m22) = (m.z_axis.x, m.z_axis.y, m.z_axis.z);
+        let (m20, m21) = (m.x_axis.z, m.y_axis.z);
+        let s5 = (m02 * m02 + m12 * m12).sqrt();
+        let wrists: [Option<[f64; 3]>; 2] = if s5 < 1e-9 {
+            // Wrist singularity: only θ4 + θ6 (or θ4 − θ6) is defined; keep θ4 where it is.
+            let t4 = self.model_angles(current)[3];
+            let (m00, m10) = (m.x_axis.x, m.x_axis.y);
+            let wrist = if m22 > 0.0 {
+                [t4, 0.0, m10.atan2(m00) - t4]
+            } else {
+                [t4, std::f64::consts::PI, t4 - (-m10).atan2(-m00)]
+            };
+            [Some(wrist), None]
+        } else {
+            let t5 = s5.atan2(m22);
+            let t4 = m12.atan2(m02);
+            let t6 = m21.atan2(-m20);
+            [Some([t4, t5, t6]), Some([t4 + std::f64::consts::PI, -t5, t6 + std::f64::consts::PI])]
+        };
+        wrists.map(|wrist| wrist.map(|[t4, t5, t6]| self.joint_values(&[t1, t2, t3, t4, t5, t6])))
+    }
+}
+
+/// The arm solutions of one flange pose (see [`OpwParameters::arm_solutions`]), in a
+/// fixed array: the inverse is solved at every point of every straight line.
+pub struct ArmSolutions {
+    /// The flange's rotation, which the wrists need.
+    rotation: Mat3,
+    arms: [[f64; 3]; 4],
+    count: usize,
+}
+
+impl ArmSolutions {
+    /// The model angles of joints 1–3 of each arm solution.
+    pub fn each(&self) -> impl Iterator<Item = [f64; 3]> + '_ {
+        self.arms[..self.count].iter().copied()
     }
 }
 

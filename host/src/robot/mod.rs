@@ -520,6 +520,43 @@ mod tests {
     }
 
     #[test]
+    fn the_inverse_picks_the_nearest_solution_within_limits_of_all_eight() {
+        let robot = irb6700();
+        let arm = robot.description.arm.as_ref().expect("an arm");
+        let opw = match &arm.solver {
+            arm::Solver::ClosedForm(opw) => Some(opw),
+            arm::Solver::Numeric { .. } => None,
+        }
+        .expect("the IRB6700 has a closed-form inverse");
+        // Deterministic spread of poses and of the joints they are solved near, some
+        // beyond the limits (so that the nearest can be outside them).
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..3000 {
+            let q: Joints = std::array::from_fn(|_| (unit() - 0.5) * 6.0);
+            let near: Joints = std::array::from_fn(|i| q[i] + (unit() - 0.5) * 2.0);
+            let flange = opw.forward(&q);
+            let exhaustive = opw
+                .inverse(&flange, &near)
+                .into_iter()
+                .map(|s| std::array::from_fn(|i| near[i] + crate::geometry::wrap_angle(s[i] - near[i])))
+                .filter(|s| arm.within_limits(s))
+                .map(|s: Joints| (s.iter().zip(&near).map(|(a, b)| (a - b).powi(2)).sum::<f64>(), s))
+                .fold(None, |best: Option<(f64, Joints)>, (d, s)| match best {
+                    Some((bd, _)) if bd <= d => best,
+                    _ => Some((d, s)),
+                });
+            let nearest = exhaustive.map(|(_, s)| s);
+            assert_eq!(arm.solve(&flange, &near).ok(), nearest, "{q:?} near {near:?}");
+        }
+    }
+
+    #[test]
     fn a_joint_target_beyond_its_limit_is_refused_naming_the_joint() {
         let robot = irb6700();
         let mut target = robot.joints;
