@@ -2,7 +2,7 @@
 //! the scene (floor, tables, obstacles, pieces) as boxes; parry3d tests every pair whose
 //! bounding boxes meet.
 
-use std::borrow::Cow;
+use std::fmt;
 
 use rapier3d_f64::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d_f64::parry::query::{distance, intersection_test};
@@ -28,10 +28,28 @@ const ARM_COLUMN: &str = "robot base";
 /// A mobile manipulator's wheeled platform.
 pub const BASE: &str = "mobile base";
 
+/// A body's name, as messages show it, borrowed from the robot's fixed words or from
+/// the world: the held piece's is [`HELD_PREFIX`] and the piece's own name, put together
+/// only when shown (a sweep makes a body for it at every check).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BodyName<'a> {
+    Plain(&'a str),
+    Held(&'a str),
+}
+
+impl fmt::Display for BodyName<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BodyName::Plain(name) => f.write_str(name),
+            BodyName::Held(piece) => write!(f, "{HELD_PREFIX}{piece}"),
+        }
+    }
+}
+
 /// One solid body with a name for messages. Robot bodies are made at every checked
-/// configuration of a sweep, so a body owns no heap memory but a piece's name.
-pub struct Body {
-    pub name: Cow<'static, str>,
+/// configuration of a sweep, so a body owns no heap memory.
+pub struct Body<'a> {
+    pub name: BodyName<'a>,
     pub pose: Transform,
     solid: Solid,
     aabb: Aabb,
@@ -66,37 +84,37 @@ pub enum Form {
 
 /// A robot body as data: its name, its pose and its form. What the replay and the glTF
 /// export draw; a [`Body`] made from it adds what the collision tests need (parry's
-/// shape and the bounding box), which costs an allocation per body and sample.
+/// shape and the bounding box).
 #[derive(Clone, Debug)]
-pub struct Outline {
-    pub name: Cow<'static, str>,
+pub struct Outline<'a> {
+    pub name: BodyName<'a>,
     pub pose: Transform,
     pub form: Form,
 }
 
-impl Outline {
-    fn cuboid(name: impl Into<Cow<'static, str>>, pose: Transform, half: Vec3) -> Self {
-        Self { name: name.into(), pose, form: Form::Cuboid { half } }
+impl<'a> Outline<'a> {
+    fn cuboid(name: BodyName<'a>, pose: Transform, half: Vec3) -> Self {
+        Self { name, pose, form: Form::Cuboid { half } }
     }
 
     fn capsule(name: &'static str, a: Vec3, b: Vec3, radius: f64) -> Self {
-        Self { name: Cow::Borrowed(name), pose: Transform::IDENTITY, form: Form::Capsule { a, b, radius } }
+        Self { name: BodyName::Plain(name), pose: Transform::IDENTITY, form: Form::Capsule { a, b, radius } }
     }
 }
 
-impl From<Outline> for Body {
-    fn from(outline: Outline) -> Self {
+impl<'a> From<Outline<'a>> for Body<'a> {
+    fn from(outline: Outline<'a>) -> Self {
         let solid = match outline.form {
             Form::Capsule { a, b, radius } => Solid::Capsule(Capsule::new(a, b, radius)),
             Form::Cuboid { half } => Solid::Cuboid(Cuboid::new(half)),
         };
-        let grounded = outline.name == ARM_COLUMN || outline.name == BASE;
+        let grounded = matches!(outline.name, BodyName::Plain(ARM_COLUMN | BASE));
         Body::new(outline.name, outline.pose, solid, grounded)
     }
 }
 
-impl Body {
-    fn new(name: Cow<'static, str>, pose: Transform, solid: Solid, grounded: bool) -> Self {
+impl<'a> Body<'a> {
+    fn new(name: BodyName<'a>, pose: Transform, solid: Solid, grounded: bool) -> Self {
         let aabb = match &solid {
             // An arm link's capsule lies in the world frame (its pose is the identity):
             // no transform to apply.
@@ -107,10 +125,8 @@ impl Body {
     }
 
     /// A box of the scene (the floor if so named).
-    fn cuboid(name: impl Into<Cow<'static, str>>, pose: Transform, half_extents: Vec3) -> Self {
-        let name = name.into();
-        let grounded = name == FLOOR;
-        Self::new(name, pose, Solid::Cuboid(Cuboid::new(half_extents)), grounded)
+    fn cuboid(name: &'a str, pose: Transform, half_extents: Vec3) -> Self {
+        Self::new(BodyName::Plain(name), pose, Solid::Cuboid(Cuboid::new(half_extents)), name == FLOOR)
     }
 
     fn shape(&self) -> &dyn Shape {
@@ -125,15 +141,15 @@ impl Body {
 }
 
 /// The fixed scene and every piece but the held one.
-pub fn scene(world: &World) -> Vec<Body> {
+pub fn scene(world: &World) -> Vec<Body<'_>> {
     let held = world.held_index();
-    let fixtures = world.fixtures.iter().map(|f| Body::cuboid(f.name.clone(), f.pose, f.half_extents));
+    let fixtures = world.fixtures.iter().map(|f| Body::cuboid(&f.name, f.pose, f.half_extents));
     let pieces = world
         .pieces
         .iter()
         .enumerate()
         .filter(|(i, _)| Some(*i) != held)
-        .map(|(_, p)| Body::cuboid(p.name.clone(), p.pose.transform(), p.half_extents()));
+        .map(|(_, p)| Body::cuboid(&p.name, p.pose.transform(), p.half_extents()));
     fixtures.chain(pieces).collect()
 }
 
@@ -146,76 +162,89 @@ pub struct Carried<'a> {
 }
 
 /// The robot's bodies in `config`, with the held piece where the tool carries it.
-pub fn robot_bodies(robot: &Robot, config: &Configuration, world: &World) -> Vec<Body> {
-    let carried = world.held_state().map(|held| {
-        let piece = &world.pieces[held.index];
-        Carried { name: &piece.name, size: piece.size, in_tool: held.in_tool }
-    });
-    robot_bodies_holding(robot, config, carried, robot.gripper_closed)
+pub fn robot_bodies<'w>(robot: &Robot, config: &Configuration, world: &'w World) -> Vec<Body<'w>> {
+    let mut bodies = Vec::with_capacity(12);
+    place_robot_bodies(robot, config, world, &mut bodies);
+    bodies
 }
 
-/// [`robot_bodies`], with the tool centre point's transform they were placed by: the
-/// sweep checks the workspace with it, and the arm's kinematics runs once.
-pub fn robot_bodies_and_tool(robot: &Robot, config: &Configuration, world: &World) -> (Vec<Body>, Transform) {
+/// [`robot_bodies`] into `bodies` (emptied first, so that a sweep allocates them once),
+/// returning the tool centre point's transform they were placed by: the sweep checks
+/// the workspace with it, and the arm's kinematics runs once.
+pub fn place_robot_bodies<'w>(
+    robot: &Robot,
+    config: &Configuration,
+    world: &'w World,
+    bodies: &mut Vec<Body<'w>>,
+) -> Transform {
+    bodies.clear();
     let carried = world.held_state().map(|held| {
         let piece = &world.pieces[held.index];
         Carried { name: &piece.name, size: piece.size, in_tool: held.in_tool }
     });
-    let (outlines, tool) = outlines_and_tool(robot, config, carried, robot.gripper_closed);
-    (outlines.into_iter().map(Body::from).collect(), tool)
+    place_robot(robot, config, carried, robot.gripper_closed, &mut |outline| bodies.push(Body::from(outline)))
 }
 
 /// The robot's bodies in `config` carrying `carried` (last) with the gripper closed or
 /// not, ready for the collision tests.
-pub fn robot_bodies_holding(
+pub fn robot_bodies_holding<'a>(
     robot: &Robot,
     config: &Configuration,
-    carried: Option<Carried>,
+    carried: Option<Carried<'a>>,
     gripper_closed: bool,
-) -> Vec<Body> {
-    robot_outlines(robot, config, carried, gripper_closed).into_iter().map(Body::from).collect()
+) -> Vec<Body<'a>> {
+    let mut bodies = Vec::with_capacity(12);
+    place_robot(robot, config, carried, gripper_closed, &mut |outline| bodies.push(Body::from(outline)));
+    bodies
 }
 
 /// The robot's bodies in `config` carrying `carried` (last) with the gripper closed or
 /// not, as data: as at any moment of the run, for the replay.
-pub fn robot_outlines(
+pub fn robot_outlines<'a>(
     robot: &Robot,
     config: &Configuration,
-    carried: Option<Carried>,
+    carried: Option<Carried<'a>>,
     gripper_closed: bool,
-) -> Vec<Outline> {
-    outlines_and_tool(robot, config, carried, gripper_closed).0
+) -> Vec<Outline<'a>> {
+    let mut outlines = Vec::with_capacity(12);
+    place_robot(robot, config, carried, gripper_closed, &mut |outline| outlines.push(outline));
+    outlines
 }
 
-/// [`robot_outlines`] and the tool centre point's transform.
-fn outlines_and_tool(
+/// Places the robot's bodies in `config` carrying `carried` (last), handing each to
+/// `emit` in order; returns the tool centre point's transform.
+fn place_robot<'a>(
     robot: &Robot,
     config: &Configuration,
-    carried: Option<Carried>,
+    carried: Option<Carried<'a>>,
     gripper_closed: bool,
-) -> (Vec<Outline>, Transform) {
+    emit: &mut impl FnMut(Outline<'a>),
+) -> Transform {
     let shrink = |r: f64| (r - SKIN_M).max(0.001);
     let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
     let base = config.base;
-    let mut bodies = Vec::with_capacity(12);
     if let Some(platform) = &robot.description.base {
         let [x, y] = platform.footprint_m;
         let deck = platform.height_m;
-        bodies.push(Outline::cuboid(
-            BASE,
+        emit(Outline::cuboid(
+            BodyName::Plain(BASE),
             Transform::from_translation(Vec3::new(base.x, base.y, base.z - deck / 2.0)),
             shrunk(Vec3::new(x / 2.0, y / 2.0, deck / 2.0)),
         ));
     }
     if let Some(flight) = &robot.description.flight {
         let [x, y, z] = flight.body_size_m;
-        bodies.push(Outline::cuboid("airframe", Transform::from_translation(base), shrunk(Vec3::new(x, y, z) / 2.0)));
+        emit(Outline::cuboid(
+            BodyName::Plain("airframe"),
+            Transform::from_translation(base),
+            shrunk(Vec3::new(x, y, z) / 2.0),
+        ));
     }
     let tool = match (robot.frames(config), &robot.description.arm) {
         (Some(frames), Some(arm)) => {
             let links = &arm.links;
             let [_, shoulder, elbow, ..] = frames.joint_origins;
-            bodies.extend([
+            for outline in [
                 Outline::capsule(
                     ARM_COLUMN,
                     base + Vec3::new(0.0, 0.0, links.base_radius_m + 0.05),
@@ -226,17 +255,19 @@ fn outlines_and_tool(
                 Outline::capsule("forearm", elbow, frames.forearm_start, shrink(links.forearm_radius_m)),
                 Outline::capsule("forearm", frames.forearm_start, frames.wrist_centre, shrink(links.forearm_radius_m)),
                 Outline::capsule("wrist", frames.wrist_centre, frames.flange.translation, shrink(links.wrist_radius_m)),
-            ]);
+            ] {
+                emit(outline);
+            }
             robot.tool_at(&frames)
         }
         _ => robot.tool_transform_at(config),
     };
-    bodies.extend(tool_outlines(robot, &tool, carried.as_ref(), gripper_closed));
+    place_tool(robot, &tool, carried.as_ref(), gripper_closed, emit);
     if let Some(piece) = carried {
         let half = Vec3::from(piece.size) / 2.0 - Vec3::splat(SKIN_M);
-        bodies.push(Outline::cuboid(format!("{HELD_PREFIX}{}", piece.name), tool * piece.in_tool, half));
+        emit(Outline::cuboid(BodyName::Held(piece.name), tool * piece.in_tool, half));
     }
-    (bodies, tool)
+    tool
 }
 
 /// The effector's bodies.
@@ -252,9 +283,15 @@ pub fn is_tool_part(name: &str) -> bool {
 /// The name of the held piece's body: this, then the piece's name.
 pub const HELD_PREFIX: &str = "held ";
 
-/// The effector's boxes in the tool frame (Z out of the tool, origin at the tool centre):
-/// the jaws closed on `held`, or on nothing, or open.
-fn tool_outlines(robot: &Robot, tool: &Transform, held: Option<&Carried>, gripper_closed: bool) -> Vec<Outline> {
+/// The effector's boxes in the tool frame (Z out of the tool, origin at the tool centre),
+/// each handed to `emit`: the jaws closed on `held`, or on nothing, or open.
+fn place_tool<'a>(
+    robot: &Robot,
+    tool: &Transform,
+    held: Option<&Carried>,
+    gripper_closed: bool,
+    emit: &mut impl FnMut(Outline<'a>),
+) {
     let spec = &robot.description.tool;
     let at = |offset: Vec3| *tool * Transform::from_translation(offset);
     let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
@@ -272,27 +309,31 @@ fn tool_outlines(robot: &Robot, tool: &Transform, held: Option<&Carried>, grippe
             let palm_half = Vec3::new(0.06, half_gap + spec.finger_thickness_m, PALM_THICKNESS_M / 2.0);
             let column_top = palm_z - PALM_THICKNESS_M / 2.0;
             let column_half = Vec3::new(0.06, 0.06, ((spec.length_m + column_top) / 2.0).max(0.001));
-            vec![
-                Outline::cuboid(GRIPPER_JAW, at(Vec3::new(0.0, finger_y, finger_z)), shrunk(finger_half)),
-                Outline::cuboid(GRIPPER_JAW, at(Vec3::new(0.0, -finger_y, finger_z)), shrunk(finger_half)),
-                Outline::cuboid(GRIPPER, at(Vec3::new(0.0, 0.0, palm_z)), shrunk(palm_half)),
+            let (jaw, gripper) = (BodyName::Plain(GRIPPER_JAW), BodyName::Plain(GRIPPER));
+            for outline in [
+                Outline::cuboid(jaw, at(Vec3::new(0.0, finger_y, finger_z)), shrunk(finger_half)),
+                Outline::cuboid(jaw, at(Vec3::new(0.0, -finger_y, finger_z)), shrunk(finger_half)),
+                Outline::cuboid(gripper, at(Vec3::new(0.0, 0.0, palm_z)), shrunk(palm_half)),
                 Outline::cuboid(
-                    GRIPPER,
+                    gripper,
                     at(Vec3::new(0.0, 0.0, (column_top - spec.length_m) / 2.0)),
                     shrunk(column_half),
                 ),
-            ]
+            ] {
+                emit(outline);
+            }
         }
         EffectorKind::Suction => {
             let cup_half = Vec3::new(0.05, 0.05, spec.length_m / 2.0);
-            vec![Outline::cuboid(SUCTION_CUP, at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0)), shrunk(cup_half))]
+            let at_cup = at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0));
+            emit(Outline::cuboid(BodyName::Plain(SUCTION_CUP), at_cup, shrunk(cup_half)));
         }
     }
 }
 
 /// The bounding box (lowest and highest corner) of every body but the one named `except`.
 pub fn bounding_boxes(bodies: &[Body], except: &str) -> Vec<(Vec3, Vec3)> {
-    bodies.iter().filter(|b| b.name != except).map(|body| (body.aabb.mins, body.aabb.maxs)).collect()
+    bodies.iter().filter(|b| b.name != BodyName::Plain(except)).map(|body| (body.aabb.mins, body.aabb.maxs)).collect()
 }
 
 /// The first robot body that reaches into the box at `center` with half extents `half`.

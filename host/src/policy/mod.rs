@@ -61,8 +61,10 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     };
     // How far the robot may move before the next check; the start is where it stands.
     let mut clearance = collision::Clearance::default();
-    let (start_bodies, start_tool) = collision::robot_bodies_and_tool(robot, start, world);
-    let mut free = clearance.measure(&start_bodies, &scene);
+    // The robot's bodies at the check, one list for the whole sweep.
+    let mut bodies = Vec::with_capacity(12);
+    let start_tool = collision::place_robot_bodies(robot, start, world, &mut bodies);
+    let mut free = clearance.measure(&bodies, &scene);
     // How far the robot may move and still be clear of everything, the tool inside the
     // workspace: planner points within it need no check of their own.
     let mut margin = free.min(workspace_margin(start_tool.translation, world.workspace.as_ref()));
@@ -91,7 +93,7 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
         work.charge(1)?;
         let config = sweep::interpolate(&plan.waypoints[index], &plan.waypoints[index + 1], t);
         let fraction = (index as f64 + t) * 100.0 / segments as f64;
-        let (bodies, tool) = collision::robot_bodies_and_tool(robot, &config, world);
+        let tool = collision::place_robot_bodies(robot, &config, world, &mut bodies);
         if let Some(workspace) = &world.workspace
             && let Err(error) = check_workspace(tool.translation, workspace, fraction)
         {
