@@ -33,14 +33,21 @@ pub struct Jail {
 impl Jail {
     /// `program` (a path inside the sysroot, or a system program) with `args`, run in
     /// the jail in `dir`, with exactly the variables `env` besides PATH and HOME.
+    ///
+    /// The jail starts in a session of its own (setsid, util-linux, as prlimit): no
+    /// terminal to write into, and every process of the jail in one process group, led
+    /// by the command's own process, which a stop kills at once (process.rs). bwrap's
+    /// `--new-session` would call setsid inside, leaving the jailed processes out of
+    /// that group and alive until bwrap's death reached them.
     pub fn command(&self, dir: &Path, program: &Path, args: &[&str], env: &[(&str, &str)]) -> Command {
-        let mut command = Command::new("prlimit");
+        let mut command = Command::new("setsid");
         command
+            .arg("prlimit")
             .arg(format!("--as={MEMORY_LIMIT_BYTES}"))
             .arg(format!("--cpu={CPU_LIMIT_S}"))
             .arg("--")
             .arg("bwrap")
-            .args(["--unshare-all", "--die-with-parent", "--new-session", "--clearenv"]);
+            .args(["--unshare-all", "--die-with-parent", "--clearenv"]);
         for system in SYSTEM {
             command.arg("--ro-bind-try").arg(system).arg(system);
         }
@@ -65,8 +72,8 @@ impl Jail {
     }
 }
 
-/// Why builds cannot be walled in on this machine, if they cannot: bubblewrap or
-/// prlimit missing, or the OS refusing the namespaces. Probed once per process.
+/// Why builds cannot be walled in on this machine, if they cannot: bubblewrap, setsid
+/// or prlimit missing, or the OS refusing the namespaces. Probed once per process.
 pub fn unavailable() -> Option<&'static str> {
     static PROBE: OnceLock<Option<String>> = OnceLock::new();
     PROBE

@@ -3,7 +3,6 @@
 //! file alone), and the offline build inside the jail, under a time limit.
 
 use std::io::Read;
-use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -101,10 +100,8 @@ pub fn cargo_build(jail: &Jail, crate_dir: &Path, target_dir: &Path, timeout: Du
         .command(crate_dir, &cargo, &args, &env)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
-        // Its own process group, so that a stop takes the jail, rustc and the linker with it.
-        .process_group(0)
         .spawn()
-        .map_err(|e| format!("cannot start the build's sandbox (prlimit, bwrap): {e}"))?;
+        .map_err(|e| format!("cannot start the build's sandbox (setsid, prlimit, bwrap): {e}"))?;
     let stdout = drain(child.stdout.take());
     let stderr = drain(child.stderr.take());
     let started = Instant::now();
@@ -146,7 +143,9 @@ fn drain(pipe: Option<impl Read + Send + 'static>) -> std::thread::JoinHandle<St
     })
 }
 
-/// Kills the build's process group (the jail, cargo, rustc, the linker), then reaps it.
+/// Kills the build's process group (the jail, cargo, rustc, the linker: the jail's
+/// session, which `child` leads), then reaps it. Before the jail's setsid there is no
+/// such group yet, and killing `child` alone stops it before anything started.
 fn stop_group(child: &mut Child) {
     let group = format!("-{}", child.id());
     let killed = Command::new("kill").args(["-KILL", "--", &group]).status().is_ok_and(|s| s.success());
@@ -154,4 +153,58 @@ fn stop_group(child: &mut Child) {
         let _ = child.kill();
     }
     let _ = child.wait();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The host's process ids of the processes whose command line is `words`.
+    fn processes_running(words: &[&str]) -> Vec<u32> {
+        let wanted: Vec<u8> = words.iter().flat_map(|w| w.bytes().chain([0])).collect();
+        std::fs::read_dir("/proc")
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|entry| entry.file_name().to_str()?.parse::<u32>().ok())
+            .filter(|pid| std::fs::read(format!("/proc/{pid}/cmdline")).is_ok_and(|line| line == wanted))
+            .collect()
+    }
+
+    /// A process's group, from the fifth field of /proc/PID/stat (after the command's
+    /// parenthesised name).
+    fn process_group(pid: u32) -> Option<u32> {
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+        stat.rsplit_once(')')?.1.split_whitespace().nth(2)?.parse().ok()
+    }
+
+    #[test]
+    fn a_stop_kills_every_process_of_the_jail_at_once() {
+        assert_eq!(super::super::jail::unavailable(), None, "bubblewrap, setsid and prlimit are needed");
+        let jail = Jail { sysroot: PathBuf::from("/usr"), read_only: Vec::new(), writable: Vec::new() };
+        // A grandchild inside the jail: the shell forks it and waits.
+        let marker = ["sleep", "1000.4242"];
+        let mut child = jail
+            .command(Path::new("/"), Path::new("/bin/sh"), &["-c", "sleep 1000.4242; true"], &[])
+            .stdout(Stdio::null())
+            .spawn()
+            .expect("the jail starts");
+        let started = Instant::now();
+        let sleeper = loop {
+            if let Some(&pid) = processes_running(&marker).first() {
+                break pid;
+            }
+            assert!(started.elapsed() < Duration::from_secs(10), "the jailed sleep never started");
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        assert_eq!(process_group(sleeper), Some(child.id()), "the jailed process is in the group the command leads");
+        stop_group(&mut child);
+        let stopped = Instant::now();
+        while std::path::Path::new(&format!("/proc/{sleeper}")).exists()
+            && std::fs::read_to_string(format!("/proc/{sleeper}/stat")).is_ok_and(|s| !s.contains(") Z "))
+        {
+            assert!(stopped.elapsed() < Duration::from_secs(5), "the jailed sleep outlived the stop");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
 }
