@@ -186,19 +186,6 @@ pub fn place_robot_bodies<'w>(
 }
 
 /// The robot's bodies in `config` carrying `carried` (last) with the gripper closed or
-/// not, ready for the collision tests.
-pub fn robot_bodies_holding<'a>(
-    robot: &Robot,
-    config: &Configuration,
-    carried: Option<Carried<'a>>,
-    gripper_closed: bool,
-) -> Vec<Body<'a>> {
-    let mut bodies = Vec::with_capacity(12);
-    place_robot(robot, config, carried, gripper_closed, &mut |outline| bodies.push(Body::from(outline)));
-    bodies
-}
-
-/// The robot's bodies in `config` carrying `carried` (last) with the gripper closed or
 /// not, as data: as at any moment of the run, for the replay.
 pub fn robot_outlines<'a>(
     robot: &Robot,
