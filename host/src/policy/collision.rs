@@ -37,6 +37,16 @@ pub enum BodyName<'a> {
     Held(&'a str),
 }
 
+impl<'a> BodyName<'a> {
+    /// The name without the held prefix: a robot part's, or the held piece's own (the
+    /// replay's id of the body).
+    pub fn own(&self) -> &'a str {
+        match *self {
+            BodyName::Plain(name) | BodyName::Held(name) => name,
+        }
+    }
+}
+
 impl fmt::Display for BodyName<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

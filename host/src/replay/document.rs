@@ -368,7 +368,7 @@ fn ghost(entry: &crate::cell::trace::TraceEntry, robot: &Robot, report: &Report<
         .iter()
         .enumerate()
         .map(|(index, body)| {
-            let id = robot_ids.get(index).cloned().unwrap_or_else(|| body_id(&body.name.to_string()));
+            let id = robot_ids.get(index).cloned().unwrap_or_else(|| body.name.own().to_owned());
             (id, tracks::pose_of(body))
         })
         .collect();

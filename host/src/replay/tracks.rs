@@ -161,10 +161,9 @@ impl<'a> TrackBuilder<'a> {
         let mut builder = Self { robot, pieces, tracks: Vec::new(), robot_bodies: 0 };
         let first = builder.frame(&start.robot.config, &start.robot);
         let names = collision::robot_outlines(robot, &start.robot.config, None, start.robot.gripper_closed);
-        let names: Vec<String> = names.iter().map(|body| body.name.to_string()).collect();
-        let ids = unique_ids(names.iter().map(String::as_str));
-        for ((id, name), (pose, shape)) in ids.into_iter().zip(&names).zip(&first.bodies) {
-            let part = if collision::is_tool_part(name) { Part::Tool } else { Part::Robot };
+        let ids = unique_ids(names.iter().map(|body| body.name.own()));
+        for ((id, body), (pose, shape)) in ids.into_iter().zip(&names).zip(&first.bodies) {
+            let part = if collision::is_tool_part(body.name.own()) { Part::Tool } else { Part::Robot };
             let mut track = Track { id, part, shape: *shape, keys: Vec::new() };
             track.push(0.0, *pose, Vec3::ONE);
             builder.tracks.push(track);
