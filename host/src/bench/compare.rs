@@ -2,9 +2,10 @@
 //! with the ratios. Mortar's whole process (`mortar run`: start, interpreter, plans,
 //! sweeps, physics, judgement, report) against a bare `python3 -I -S` executing the
 //! same program with stub robot functions; Monty in the sandbox against Monty linked
-//! natively (the `mortar-monty-native` workspace member) and CPython in the sandbox
-//! against the machine's CPython, each on a compute-heavy and a call-heavy program,
-//! with fuel counted and without (epoch interruption only).
+//! natively (the `mortar-monty-native` workspace member, in the release profile and,
+//! where built, in the guest's) and CPython in the sandbox against the machine's
+//! CPython, each on a compute-heavy and a call-heavy program, with fuel counted and
+//! without (epoch interruption only).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -127,60 +128,78 @@ fn interpreter_line(
     };
     let with_fuel = median(&in_sandbox(fueled)?);
     let without_fuel = median(&in_sandbox(unfueled)?);
-    let native = match interpreter {
+    let natives = match interpreter {
         Interpreter::Monty => native_monty(baselines.table, program, comparison.iterations)?,
-        Interpreter::Cpython => native_cpython(baselines, program, comparison.iterations)?,
+        Interpreter::Cpython => vec![("native CPython", native_cpython(baselines, program, comparison.iterations)?)],
     };
     let label = interpreter.label();
-    let Some((native_name, native)) = native else {
-        return Ok(format!(
-            "  {} under {label}: in the sandbox {} (fuel), {} (epoch only); native Monty not built: cargo build --release -p mortar-monty-native",
-            program.display(),
-            show_ms(with_fuel),
-            show_ms(without_fuel)
-        ));
-    };
-    Ok(format!(
-        "  {} under {label}: in the sandbox {} with fuel, {} epoch only; {native_name} {}: {:.2}× with fuel, {:.2}× without",
+    let in_sandbox = format!(
+        "  {} under {label}: in the sandbox {} with fuel, {} epoch only",
         program.display(),
         show_ms(with_fuel),
-        show_ms(without_fuel),
-        show_ms(native),
-        with_fuel / native,
-        without_fuel / native
-    ))
+        show_ms(without_fuel)
+    );
+    if natives.is_empty() {
+        return Ok(format!(
+            "{in_sandbox}; native Monty not built: cargo build --release -p mortar-monty-native (and --profile guest)"
+        ));
+    }
+    let against: Vec<String> = natives
+        .iter()
+        .map(|(name, native)| {
+            format!(
+                "{name} {}: {:.2}× with fuel, {:.2}× without",
+                show_ms(*native),
+                with_fuel / native,
+                without_fuel / native
+            )
+        })
+        .collect();
+    Ok(format!("{in_sandbox}; {}", against.join("; ")))
 }
 
-/// Median run of the program in native Monty (parse, compile, run; the binary times
-/// itself), or `None` where it has not been built beside this mortar.
-fn native_monty(table: &Path, program: &Path, iterations: usize) -> Result<Option<(&'static str, f64)>, String> {
-    let binary = std::env::current_exe()
-        .map_err(|e| format!("the mortar binary: {e}"))?
-        .with_file_name(format!("mortar-monty-native{}", std::env::consts::EXE_SUFFIX));
-    if !binary.is_file() {
-        return Ok(None);
-    }
-    let output = Command::new(&binary)
-        .arg(table)
-        .arg(program)
-        .arg(iterations.max(1).to_string())
-        .output()
-        .map_err(|e| format!("{}: {e}", binary.display()))?;
-    if !output.status.success() {
-        return Err(format!("{}: {}", binary.display(), String::from_utf8_lossy(&output.stderr).trim()));
-    }
-    let samples: Vec<f64> =
-        String::from_utf8_lossy(&output.stdout).lines().filter_map(|l| l.trim().parse().ok()).collect();
-    Ok(Some(("native Monty", median(&samples))))
+/// The native Monty builds found beside this mortar, each with its name: the release
+/// build (`cargo build --release -p mortar-monty-native`, beside this binary) and one
+/// compiled as the guest is (`--profile guest`: opt-level s, fat LTO, one codegen unit;
+/// in the target folder's guest/), against which what is left is the sandbox's own tax
+/// (wasm, wasmtime, fuel), not the guest's compiler settings.
+fn native_monty_builds() -> Result<Vec<(&'static str, PathBuf)>, String> {
+    let name = format!("mortar-monty-native{}", std::env::consts::EXE_SUFFIX);
+    let mortar = std::env::current_exe().map_err(|e| format!("the mortar binary: {e}"))?;
+    let beside = mortar.with_file_name(&name);
+    let as_the_guest = mortar.parent().and_then(Path::parent).map(|target| target.join("guest").join(&name));
+    let builds = [("native Monty", Some(beside)), ("native Monty built as the guest", as_the_guest)];
+    Ok(builds
+        .into_iter()
+        .filter_map(|(label, path)| path.filter(|path| path.is_file()).map(|path| (label, path)))
+        .collect())
+}
+
+/// Median run of the program in each native Monty build (parse, compile, run; the
+/// binary times itself); none where none has been built.
+fn native_monty(table: &Path, program: &Path, iterations: usize) -> Result<Vec<(&'static str, f64)>, String> {
+    native_monty_builds()?
+        .into_iter()
+        .map(|(label, binary)| {
+            let output = Command::new(&binary)
+                .arg(table)
+                .arg(program)
+                .arg(iterations.max(1).to_string())
+                .output()
+                .map_err(|e| format!("{}: {e}", binary.display()))?;
+            if !output.status.success() {
+                return Err(format!("{}: {}", binary.display(), String::from_utf8_lossy(&output.stderr).trim()));
+            }
+            let samples: Vec<f64> =
+                String::from_utf8_lossy(&output.stdout).lines().filter_map(|l| l.trim().parse().ok()).collect();
+            Ok((label, median(&samples)))
+        })
+        .collect()
 }
 
 /// Median time CPython took to execute the program (after starting and reading it), a
 /// fresh `python3 -I -S` each run.
-fn native_cpython(
-    baselines: &Baselines<'_>,
-    program: &Path,
-    iterations: usize,
-) -> Result<Option<(&'static str, f64)>, String> {
+fn native_cpython(baselines: &Baselines<'_>, program: &Path, iterations: usize) -> Result<f64, String> {
     let samples = (0..iterations.max(1))
         .map(|_| {
             let output = bare_python(baselines.python, baselines.harness, program)
@@ -196,7 +215,7 @@ fn native_cpython(
                 .ok_or_else(|| format!("python3 -I -S {}: no time reported", program.display()))
         })
         .collect::<Result<Vec<f64>, String>>()?;
-    Ok(Some(("native CPython", median(&samples))))
+    Ok(median(&samples))
 }
 
 /// `python3 -I -S HARNESS PROGRAM`: isolated, no site packages, as harnesses run programs.

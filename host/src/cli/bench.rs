@@ -34,8 +34,9 @@ pub struct BenchArgs {
     /// Instead, the sandbox beside the same programs run without it, with the ratios:
     /// the end-to-end task as a whole `mortar run` process against `python3 -I -S` with
     /// stub robot functions, and each `--compare-program` under Monty (against Monty
-    /// native: build it with `cargo build --release -p mortar-monty-native`) and CPython
-    /// (against python3), with fuel and without.
+    /// native: build it with `cargo build --release -p mortar-monty-native`, and with
+    /// `--profile guest` too for Monty compiled as the guest is) and CPython (against
+    /// python3), with fuel and without.
     #[arg(long)]
     compare: bool,
     /// Pairs of whole-process runs the comparison takes.
