@@ -66,11 +66,8 @@ pub fn wrap_angle(angle: f64) -> f64 {
     // Within a turn either way, `rem_euclid` is this (the remainder of a smaller
     // dividend is the dividend itself), without its call to fmod: the inverse
     // kinematics wraps every joint of every candidate.
-    let wrapped = match angle {
-        a if a.abs() < two_pi && a < 0.0 => a + two_pi,
-        a if a.abs() < two_pi => a,
-        a => a.rem_euclid(two_pi),
-    };
+    let wrapped =
+        if angle.abs() < two_pi { if angle < 0.0 { angle + two_pi } else { angle } } else { angle.rem_euclid(two_pi) };
     if wrapped > std::f64::consts::PI { wrapped - two_pi } else { wrapped }
 }
 
