@@ -18,11 +18,12 @@ ensure_toolchain() {
         echo "       installed and selected by rustup. Install rustup, then run this again." >&2
         exit 2
     fi
-    # `rustup toolchain install` with no name installs what rust-toolchain.toml names,
+    # `rustup toolchain install` with no name installs what rust-toolchain.toml names
+    # (without checking for a newer rustup, which a fresh CARGO_HOME may not hold),
     # its targets and components included; it does nothing when they are there.
     if ! (cd "$MORTAR_ROOT" && rustup toolchain list | grep -q "^${channel}-") \
         || ! (cd "$MORTAR_ROOT" && rustup target list --installed | grep -qx wasm32-wasip2); then
         echo "mortar: installing the pinned Rust toolchain ${channel} with wasm32-wasip2 (once)" >&2
-        (cd "$MORTAR_ROOT" && rustup toolchain install) >&2
+        (cd "$MORTAR_ROOT" && rustup toolchain install --no-self-update) >&2
     fi
 }
