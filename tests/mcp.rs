@@ -100,6 +100,14 @@ fn the_python_sdk_lists_the_tools_runs_programs_and_cancels_an_endless_one() {
     let oversize = seen["oversize"].as_str().unwrap();
     assert!(oversize.contains("a program may have at most"), "{oversize}");
     assert!(!seen["after_errors"]["structured"]["tasks"].as_array().unwrap().is_empty());
+
+    // A program that sleeps 30 s through WASI's own clock, under a 2 s deadline: the
+    // wait is simulated, so the call is answered well within the deadline's second and
+    // the program's clock reads 30 s later.
+    let sleeper = &seen["sleeper"]["structured"]["report"];
+    assert!(sleeper["output"].as_str().unwrap_or_default().contains("woke at 30"), "{}", seen["sleeper"]);
+    assert_ne!(sleeper["termination"]["kind"], "deadline", "{}", seen["sleeper"]);
+    assert!(seen["sleeper_s"].as_f64().unwrap() < 3.0, "the sleep was real: {}", seen["sleeper_s"]);
 }
 
 /// Runs the Inspector's CLI (`mcp-inspector --cli`, as `npx @modelcontextprotocol/inspector

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::common::components::{
-    component_from_core_wat, course_skill, rust_programs_target_dir, skill_from_source, template_program,
+    component_from_core_wat, component_from_core_wat_and_wit, course_skill, rust_programs_target_dir,
+    skill_from_source, template_program,
 };
 use crate::common::{errors, report_json, root, sandbox, unmet};
 use mortar::run::{self, Code, Program, PythonChoice, RunError, RunSetup};
@@ -458,4 +459,78 @@ fn the_cli_runs_a_program_with_a_skill_and_names_a_bad_skill_file() {
     assert_eq!(bad.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert!(stderr.contains("broken.wasm") && stderr.contains("skill 'broken'"), "{stderr}");
+}
+
+/// WASI's poll and monotonic clock as a bare component imports them (the parts used).
+const WASI_CLOCK_WIT: &[(&str, &str)] = &[
+    ("io.wit", "package wasi:io@0.2.6;\ninterface poll {\n  resource pollable { block: func(); }\n}\n"),
+    (
+        "clocks.wit",
+        "package wasi:clocks@0.2.6;\ninterface monotonic-clock {\n  use wasi:io/poll@0.2.6.{pollable};\n  \
+         now: func() -> u64;\n  subscribe-duration: func(when: u64) -> pollable;\n}\n",
+    ),
+    (
+        "sleeper.wit",
+        "package test:sleeper;\nworld sleeper {\n  include mortar:robot/program@0.1.0;\n  \
+         import wasi:clocks/monotonic-clock@0.2.6;\n}\n",
+    ),
+];
+
+/// A program that waits `SECONDS` on WASI's monotonic clock (subscribe, then block on the
+/// pollable, as any language's sleep does), then prints "slept" if the clock moved on by
+/// that much and "did not" otherwise.
+const WAT_SLEEPER: &str = r#"
+(module
+  (import "mortar:robot/console@0.1.0" "print" (func $print (param i32 i32)))
+  (import "wasi:clocks/monotonic-clock@0.2.6" "now" (func $now (result i64)))
+  (import "wasi:clocks/monotonic-clock@0.2.6" "subscribe-duration" (func $subscribe (param i64) (result i32)))
+  (import "wasi:io/poll@0.2.6" "[method]pollable.block" (func $block (param i32)))
+  (memory (export "memory") 1)
+  (global $heap (mut i32) (i32.const 4096))
+  (data (i32.const 16) "slept\n")
+  (data (i32.const 32) "did not\n")
+  (func (export "cabi_realloc") (param i32 i32 i32 i32) (result i32)
+    (local $at i32)
+    (local.set $at (i32.and (i32.add (global.get $heap) (i32.sub (local.get 2) (i32.const 1)))
+                            (i32.sub (i32.const 0) (local.get 2))))
+    (global.set $heap (i32.add (local.get $at) (local.get 3)))
+    (local.get $at))
+  (func (export "run") (result i32)
+    (local $start i64)
+    (local.set $start (call $now))
+    (call $block (call $subscribe (i64.const NANOS)))
+    (if (i64.ge_u (i64.sub (call $now) (local.get $start)) (i64.const NANOS))
+      (then (call $print (i32.const 16) (i32.const 6)))
+      (else (call $print (i32.const 32) (i32.const 8))))
+    (i32.store8 (i32.const 256) (i32.const 0))
+    (i32.const 256)))
+"#;
+
+fn sleeper(seconds: u64) -> Program {
+    let wat = WAT_SLEEPER.replace("NANOS", &(seconds * 1_000_000_000).to_string());
+    component("sleeper.wasm", component_from_core_wat_and_wit(WASI_CLOCK_WIT, "sleeper", &wat))
+}
+
+#[test]
+fn a_component_s_wait_on_the_wasi_clock_is_simulated_standing_time() {
+    // 30 s of waiting under a 2 s deadline: a real wait would block the host call past
+    // the deadline, and the run would end as a deadline.
+    let limits = Limits { deadline_ms: 2000, ..Limits::default() };
+    let report = run_on_brick_wall(sleeper(30), &[], limits);
+    assert_eq!(report["termination"]["status"], "completed", "{report:#}");
+    assert_eq!(report["output"], "slept\n");
+    let trace = report["trace"].as_array().unwrap();
+    assert_eq!(trace.len(), 1, "{report:#}");
+    assert_eq!(trace[0]["action"], "sleep");
+    assert_eq!(trace[0]["arguments"]["seconds"], 30.0, "{report:#}");
+    assert!(report["working_time_s"].as_f64().unwrap() >= 30.0, "{report:#}");
+}
+
+#[test]
+fn a_component_s_wait_of_two_hours_on_the_wasi_clock_ends_the_run() {
+    let report = run_on_brick_wall(sleeper(7200), &[], Limits::default());
+    assert_eq!(report["termination"]["status"], "trapped", "{report:#}");
+    let message = report["termination"]["message"].as_str().unwrap();
+    assert!(message.contains("waited 7200 s on WASI's monotonic clock, which the cell refused"), "{message}");
+    assert_eq!(report["output"], "", "the program did not go on after the refused wait");
 }

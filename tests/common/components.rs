@@ -106,8 +106,17 @@ fn copy_file(from: &Path, to: &Path) {
 /// A component of `world` in our WIT from a core module in WAT: the module's imports
 /// and exports follow the canonical ABI, and wit-component adds the component around it.
 pub fn component_from_core_wat(world: &str, core_wat: &str) -> Vec<u8> {
+    component_from_core_wat_and_wit(&[], world, core_wat)
+}
+
+/// [`component_from_core_wat`] with more WIT packages beside ours (`(file name, text)`,
+/// in dependency order); `world` is then looked up in the last of them.
+pub fn component_from_core_wat_and_wit(packages: &[(&str, &str)], world: &str, core_wat: &str) -> Vec<u8> {
     let mut resolve = wit_parser::Resolve::default();
-    let (package, _) = resolve.push_dir(root().join("wit")).expect("our WIT parses");
+    let (mut package, _) = resolve.push_dir(root().join("wit")).expect("our WIT parses");
+    for (name, text) in packages {
+        package = resolve.push_str(name, text).expect("the extra WIT parses");
+    }
     let world = resolve.select_world(&[package], Some(world)).expect("the world exists");
     let mut module = wat::parse_str(core_wat).expect("the core module parses");
     wit_component::embed_component_metadata(&mut module, &resolve, world, wit_component::StringEncoding::UTF8)

@@ -14,6 +14,15 @@ from mcp.client.stdio import stdio_client
 
 ENDLESS = "while True:\n    pass\n"
 QUICK = "print('still here')\n"
+# CPython's original time module, rebuilt past the glue: its sleep is WASI's, which the
+# host answers in simulated time (a real one would outlast the 2 s deadline by far).
+SLEEPER = (
+    "import sys\n"
+    "spec = type('Spec', (), {'name': 'time'})()\n"
+    "real_time = sys.modules['_imp'].create_builtin(spec)\n"
+    "real_time.sleep(30)\n"
+    "print('woke at', round(real_time.monotonic()))\n"
+)
 
 
 async def call(session, name, arguments, **options):
@@ -105,6 +114,12 @@ async def main(binary, root):
             except Exception as error:
                 seen["oversize"] = str(error)
             seen["after_errors"] = await call(session, "list_tasks", {})
+
+            started = time.monotonic()
+            seen["sleeper"] = await call(
+                session, "run_program", {"task": "01-brick-wall", "code": SLEEPER, "timeout_s": 2}
+            )
+            seen["sleeper_s"] = time.monotonic() - started
     print(json.dumps(seen))
 
 

@@ -10,6 +10,7 @@ pub mod imports;
 pub mod interpreters;
 pub mod limits;
 pub mod python;
+pub mod simulated_waits;
 pub mod skill;
 pub mod trap;
 pub mod wasi;
@@ -184,6 +185,7 @@ impl Sandbox {
         let mut linker = Linker::new(&engine);
         let link = |e: wasmtime::Error| SandboxError::Link { what: "robot API".into(), message: e.to_string() };
         wasmtime_wasi::p2::add_to_linker_sync(&mut linker).map_err(link)?;
+        simulated_waits::link(&mut linker).map_err(link)?;
         bindings::PythonInterpreter::add_to_linker::<SessionState, HasSelf<ApiHost>>(&mut linker, |state| {
             &mut state.api
         })

@@ -62,6 +62,9 @@ pub fn classify(
         };
         return report(kind, format!("{}; the run was stopped", stopped.message));
     }
+    if let Some(refused) = error.downcast_ref::<crate::sandbox::simulated_waits::WaitRefused>() {
+        return report(TrapKind::Other, format!("{subject} {refused}; the run was stopped"));
+    }
     if error.downcast_ref::<crate::sandbox::cancel::Cancelled>().is_some() {
         return report(TrapKind::Cancelled, format!("{subject} was cancelled before it ended; the run was stopped"));
     }

@@ -29,7 +29,8 @@ impl SimulationClock {
         self.0.store(nanos, Ordering::Relaxed);
     }
 
-    fn nanos(&self) -> u64 {
+    /// The simulated time since the start of the run.
+    pub(crate) fn nanos(&self) -> u64 {
         self.0.load(Ordering::Relaxed)
     }
 }
