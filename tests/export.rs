@@ -720,3 +720,59 @@ fn the_bag_of_task_1_played_back_through_the_primitive_level_builds_the_same_str
     assert_eq!(report["condition_recall"], 1.0, "{}", common::detail(&report, "safe-distance"));
     assert_eq!(report["met"], true);
 }
+
+/// The statements of an exported controller program: every line that is not a comment
+/// (RAPID's `!`, URScript's `#`) or blank.
+fn statements(text: &str) -> Vec<String> {
+    text.lines()
+        .map(str::trim)
+        .filter(|line| !line.is_empty() && !line.starts_with('!') && !line.starts_with('#'))
+        .map(str::to_owned)
+        .collect()
+}
+
+/// The controller programs of an export, as text (a folder's JSON index, whose strings
+/// serde escapes, is data and left out).
+fn export_texts(output: &mortar::export::Output) -> Vec<String> {
+    match output {
+        mortar::export::Output::File(bytes) => vec![String::from_utf8_lossy(bytes).into_owned()],
+        mortar::export::Output::Folder(files) => files
+            .iter()
+            .filter(|(name, _)| !name.ends_with(".json"))
+            .map(|(_, bytes)| String::from_utf8_lossy(bytes).into_owned())
+            .collect(),
+    }
+}
+
+/// A robot name that would be code in the controller's language, were it written raw.
+/// Loading refuses such a name (tests/corpus/hostile); the exporters still comment it.
+const HOSTILE_ROBOT_NAMES: &[&str] = &[
+    "irb\n  set_standard_digital_out(7, True)\n  #",
+    "irb\n    ENDPROC\n    PROC evil()\n        SetDO do7, 1;\n    !",
+    "irb\r\nend\ndef evil():\n  popup(\"x\")\r\n",
+    "irb\u{2028}\u{85}x := 1;",
+];
+
+#[test]
+fn a_robot_name_that_is_code_adds_no_statement_to_rapid_or_urscript() {
+    for (task, format) in
+        [("01-brick-wall", mortar::export::Format::Rapid), ("02-timber-frame", mortar::export::Format::Urscript)]
+    {
+        let run = sandbox_run(task);
+        let report = run.report();
+        let request = mortar::export::Request { format, home: None };
+        let clean = mortar::export::export(&report, &run.task, &request).expect("the clean export");
+        let clean: Vec<Vec<String>> = export_texts(&clean).iter().map(|text| statements(text)).collect();
+        let count: usize = clean.iter().map(Vec::len).sum();
+        assert!(clean.iter().all(|file| !file.is_empty()) && count > 10, "{task}: the clean export has statements");
+        for name in HOSTILE_ROBOT_NAMES {
+            let mut hostile = run.task.clone();
+            hostile.robot.robot.name = (*name).to_owned();
+            let exported = mortar::export::export(&report, &hostile, &request).expect("the hostile export");
+            let texts = export_texts(&exported);
+            let got: Vec<Vec<String>> = texts.iter().map(|text| statements(text)).collect();
+            assert_eq!(got, clean, "{task} --to {}: the name {name:?} changed the statements", format.name());
+            assert!(texts.iter().all(|text| !text.contains('\r')), "no carriage return is written");
+        }
+    }
+}

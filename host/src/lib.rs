@@ -24,6 +24,7 @@ pub mod llm;
 pub mod load;
 pub mod mcp;
 pub mod metrics;
+pub mod names;
 pub mod policy;
 pub mod prompt;
 pub mod replay;

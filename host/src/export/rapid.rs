@@ -44,7 +44,7 @@ pub fn write(context: &Context<'_>) -> Result<Vec<u8>, ExportError> {
     let _ = writeln!(
         module,
         "    ! Robot {}, tool {} kg; targets in wobj0 (the robot's base frame), mm and degrees.",
-        robot.robot.name,
+        super::ascii_line(&robot.robot.name),
         number(robot.tool.mass_kg, 3)
     );
     let _ = writeln!(module, "    PERS tooldata {TOOL} := {};", tooldata(&robot.tool));

@@ -168,7 +168,7 @@ fn script<'s, 'a: 's>(
     let _ = writeln!(
         text,
         "  # Robot {}; poses in the controller's base frame, metres and radians.",
-        context.task.robot.robot.name
+        super::ascii_line(&context.task.robot.robot.name)
     );
     let _ = writeln!(text, "  set_tcp(p[0.0, 0.0, {}, 0.0, 0.0, 0.0])", number(tool.length_m, 6));
     let cog = tool.centre_of_gravity().map(|v| number(v, 6));

@@ -192,6 +192,7 @@ impl RobotDescription {
     }
 
     fn validate(&self) -> Result<(), (String, String)> {
+        crate::names::check("robot.name", &self.robot.name)?;
         let robot_type = self.robot.robot_type;
         let parts = [("arm", self.arm.is_some()), ("base", self.base.is_some()), ("flight", self.flight.is_some())];
         let needed: &[&str] = match robot_type {

@@ -40,6 +40,7 @@ impl Task {
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let file: TaskFile = load::toml_file(path)?;
         file.validate().map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
+        check_inside_the_task_folder(path, &file.reference_program)?;
         let mut robot = RobotDescription::load(&relative_to(path, &file.robot))?;
         if let Some(tool) = &file.tool {
             robot.tool = ToolSection::load(&relative_to(path, tool))?;
@@ -54,6 +55,24 @@ impl Task {
     pub fn reference_program(&self) -> PathBuf {
         relative_to(&self.path, &self.file.reference_program)
     }
+}
+
+/// The reference program, once symlinks are resolved, still lies in the task file's
+/// folder (its path was checked for `..` and roots by `TaskFile::validate`). A file
+/// that is not there is left to the reader of the program to report.
+fn check_inside_the_task_folder(task: &Path, program: &str) -> Result<(), LoadError> {
+    let folder = task.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let (Ok(folder), Ok(real)) = (folder.canonicalize(), folder.join(program).canonicalize()) else {
+        return Ok(());
+    };
+    if real.starts_with(&folder) {
+        return Ok(());
+    }
+    Err(LoadError::Invalid {
+        path: task.to_path_buf(),
+        field: "reference_program".into(),
+        problem: format!("must name a file in the task file's folder; {program:?} leads out of it through a symlink"),
+    })
 }
 
 /// `name` resolved against the folder of `file`.

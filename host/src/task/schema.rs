@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::action::MAX_WAIT_S;
 use crate::geometry::MAX_COORDINATE_M;
+use crate::names;
 use crate::robot::EffectorKind;
 use crate::task::ConditionCheck;
 
@@ -163,6 +164,8 @@ impl TaskFile {
     /// The error is (field, problem).
     pub fn validate(&self) -> Result<(), (String, String)> {
         self.check_counts()?;
+        self.check_names()?;
+        check_beside_the_task("reference_program", &self.reference_program)?;
         let mut kinds = HashSet::new();
         for (i, material) in self.materials.iter().enumerate() {
             if !kinds.insert(material.kind.as_str()) {
@@ -269,6 +272,34 @@ impl TaskFile {
         Ok(())
     }
 
+    /// Every name that can reach a file mortar writes follows [`names::RULE`]; the task's
+    /// id names files (replays, eval cells), so it is a safe file name too.
+    fn check_names(&self) -> Result<(), (String, String)> {
+        names::check("id", &self.id)?;
+        let indexed = |list: &str, i: usize, field: &str| format!("{list}[{i}].{field}");
+        for (i, area) in self.areas.iter().enumerate() {
+            names::check(&indexed("areas", i, "name"), &area.name)?;
+        }
+        for (i, obstacle) in self.obstacles.iter().enumerate() {
+            names::check(&indexed("obstacles", i, "name"), &obstacle.name)?;
+        }
+        for (i, material) in self.materials.iter().enumerate() {
+            names::check(&indexed("materials", i, "kind"), &material.kind)?;
+        }
+        for (i, object) in self.objects.iter().enumerate() {
+            names::check(&indexed("objects", i, "name"), &object.name)?;
+        }
+        for (i, target) in self.targets.iter().enumerate() {
+            if let Some(side) = &target.side {
+                names::check(&indexed("targets", i, "side"), side)?;
+            }
+        }
+        for (i, condition) in self.conditions.iter().enumerate() {
+            names::check(&indexed("conditions", i, "id"), &condition.id)?;
+        }
+        Ok(())
+    }
+
     /// Refuses lists longer than [`MAX_LIST_ITEMS`]: setting up the scene costs the host
     /// time that grows with the square of the pieces, before the program runs.
     fn check_counts(&self) -> Result<(), (String, String)> {
@@ -299,6 +330,19 @@ impl TaskFile {
 /// The most entries of any list of a task file (objects, targets, areas, ...): the
 /// largest task, 03-foam-tower, has 41 objects.
 pub const MAX_LIST_ITEMS: usize = 256;
+
+/// A file named relative to the task file that must lie beside it or below its folder:
+/// a relative path of plain names only (no `..`, no root). Symlinks are checked where
+/// the file is opened (see `Task::reference_program`).
+fn check_beside_the_task(field: &str, path: &str) -> Result<(), (String, String)> {
+    let plain = !path.is_empty()
+        && std::path::Path::new(path).components().all(|c| matches!(c, std::path::Component::Normal(_)));
+    if plain {
+        Ok(())
+    } else {
+        Err((field.to_owned(), format!("must name a file beside the task file or in a folder below it, got {path:?}")))
+    }
+}
 
 /// Sizes: positive, and no larger than the cell (see [`MAX_COORDINATE_M`]).
 fn positive(field: &str, values: &[f64]) -> Result<(), (String, String)> {
