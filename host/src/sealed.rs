@@ -6,11 +6,17 @@
 //!
 //! A cache folder is only used if it belongs to the user and no one else may write it.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::os::unix::fs::{DirBuilderExt, MetadataExt, OpenOptionsExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
+
+/// `O_NOFOLLOW`: opening a symlink fails (ELOOP) instead of opening its target; and
+/// `O_NONBLOCK`, so that a FIFO planted at the key's path cannot make the open wait.
+fn no_follow() -> i32 {
+    (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32
+}
 
 /// The first bytes of a sealed file, so that an old or foreign file is told apart at once.
 const MAGIC: &[u8; 8] = b"MORTARS1";
@@ -46,19 +52,28 @@ impl Sealer {
 
     /// The key in `path`, made there first if there is none.
     pub fn from_file(path: &Path) -> Result<Self, String> {
-        match std::fs::symlink_metadata(path) {
-            Ok(metadata) => {
+        // Opened without following a symlink, then checked on the open descriptor: the
+        // file read is the file checked, whatever happens to the path meanwhile.
+        let opened = std::fs::OpenOptions::new().read(true).custom_flags(no_follow()).open(path);
+        match opened {
+            Ok(mut file) => {
+                let metadata = file.metadata().map_err(|e| format!("{}: {e}", path.display()))?;
                 if !metadata.is_file() || metadata.uid() != current_uid() || metadata.mode() & 0o077 != 0 {
                     return Err(format!(
                         "{}: the cache key must be a file of yours that no one else can read (mode 0600)",
                         path.display()
                     ));
                 }
-                let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let mut bytes = Vec::new();
+                (&mut file).take(33).read_to_end(&mut bytes).map_err(|e| format!("{}: {e}", path.display()))?;
                 let key: [u8; 32] =
                     bytes.try_into().map_err(|_| format!("{}: the cache key is not 32 bytes", path.display()))?;
                 Ok(Self { key })
             }
+            Err(error) if error.kind() != std::io::ErrorKind::NotFound => Err(format!(
+                "{}: the cache key must be a file of yours that no one else can read (mode 0600): {error}",
+                path.display()
+            )),
             Err(_) => {
                 let key = random_key()?;
                 if let Some(parent) = path.parent() {
@@ -237,6 +252,21 @@ mod tests {
         std::fs::set_permissions(&key, std::fs::Permissions::from_mode(0o644)).expect("works in a test");
         assert!(Sealer::from_file(&key).expect_err("it is refused").contains("no one else can read"));
         assert_eq!(format!("{made:?}"), "Sealer { key: <redacted> }");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_key_path_that_is_a_symlink_or_a_fifo_is_refused_at_once() {
+        let dir = private_temporary_folder("sealed-link").expect("works in a test");
+        let real = dir.join("real.key");
+        Sealer::from_file(&real).expect("a key is made");
+        let link = dir.join("link.key");
+        std::os::unix::fs::symlink(&real, &link).expect("works in a test");
+        assert!(Sealer::from_file(&link).expect_err("a symlink is refused").contains("no one else can read"));
+        let fifo = dir.join("fifo.key");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
+        assert!(made.success());
+        assert!(Sealer::from_file(&fifo).expect_err("a FIFO is refused").contains("no one else can read"));
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
