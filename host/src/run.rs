@@ -226,7 +226,7 @@ pub fn run_cancellable(
             python = Some(ran);
             outcome
         }
-        Code::Rust(source) => match setup.rust.build(source) {
+        Code::Rust(source) => match setup.rust.build_cancellable(source, cancel) {
             // The source is the program's author's (an LLM's): a capability it may not
             // have is its error, in the report, not bad input.
             Ok(built) => {

@@ -35,7 +35,10 @@ pub struct McpServer(Arc<Shared>);
 
 impl McpServer {
     pub fn new(config: McpConfig) -> Self {
-        let rust = RustBuilder::for_sandbox(&config.sandbox);
+        // A build counts against the server's cap on a call's time, as the run does.
+        let build_limit = std::time::Duration::try_from_secs_f64(config.max_timeout_s)
+            .map_or(RustBuilder::DEFAULT_TIMEOUT, |cap| cap.min(RustBuilder::DEFAULT_TIMEOUT));
+        let rust = RustBuilder::for_sandbox(&config.sandbox).with_timeout(build_limit);
         let runs = Arc::new(tokio::sync::Semaphore::new(config.max_runs.max(1)));
         Self(Arc::new(Shared { config, rust, runs, run_count: AtomicU64::new(0) }))
     }

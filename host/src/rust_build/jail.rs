@@ -19,6 +19,10 @@ pub const CPU_LIMIT_S: u64 = 600;
 /// `cc` for build scripts and proc macros), where they exist.
 const SYSTEM: &[&str] = &["/usr", "/lib", "/lib64", "/bin", "/sbin", "/etc/ld.so.cache", "/etc/alternatives"];
 
+/// Where setsid, prlimit and bwrap are looked up; the only variable the jail's first
+/// process has.
+const SYSTEM_PATH: &str = "/usr/local/bin:/usr/bin:/bin:/usr/sbin:/sbin";
+
 /// What a build may see.
 #[derive(Clone, Debug)]
 pub struct Jail {
@@ -41,7 +45,12 @@ impl Jail {
     /// that group and alive until bwrap's death reached them.
     pub fn command(&self, dir: &Path, program: &Path, args: &[&str], env: &[(&str, &str)]) -> Command {
         let mut command = Command::new("setsid");
+        // setsid, prlimit and bwrap start from a cleared environment too: bwrap stays the
+        // jail's first process, and its /proc/1/environ is readable inside (`--clearenv`
+        // clears only what the jailed command gets). PATH is the system's, to find them.
         command
+            .env_clear()
+            .env("PATH", SYSTEM_PATH)
             .arg("prlimit")
             .arg(format!("--as={MEMORY_LIMIT_BYTES}"))
             .arg(format!("--cpu={CPU_LIMIT_S}"))
@@ -126,6 +135,26 @@ mod tests {
         assert!(!ok, "the user's home is not in the jail");
         let (_, environment) = run(&jail, "env | cut -d= -f1 | sort | tr '\\n' ' '");
         assert_eq!(environment.trim(), "HOME PATH PWD");
+    }
+
+    #[test]
+    fn no_process_of_the_jail_holds_a_variable_of_mortar_s_environment() {
+        // cargo gives every test process CARGO_* variables, HOME and more: none of them
+        // may be in any jailed process's environment, bwrap's own (pid 1) included.
+        let (ok, seen) = run(
+            &bare(),
+            "for f in /proc/[0-9]*/environ; do tr '\\0' '\\n' < $f; 2>/dev/null; done | cut -d= -f1 | sort -u",
+        );
+        assert!(ok);
+        let names: Vec<&str> = seen.split_whitespace().collect();
+        assert!(names.contains(&"PATH"), "{names:?}");
+        for (name, _) in std::env::vars() {
+            // The jail's own (PATH, HOME) and those the shell sets itself.
+            if !["PATH", "HOME", "PWD", "OLDPWD", "SHLVL", "_"].contains(&name.as_str()) {
+                assert!(!names.contains(&name.as_str()), "{name} of mortar's environment is in the jail: {names:?}");
+            }
+        }
+        assert!(std::env::vars().any(|(name, _)| name.starts_with("CARGO")), "the test runs with cargo's variables");
     }
 
     #[test]

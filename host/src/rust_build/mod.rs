@@ -18,7 +18,7 @@ use sha2::Digest;
 
 use crate::atomic_write;
 use crate::digest::sha256_hex;
-use crate::sandbox::{FailureKind, Sandbox, ScriptFailure};
+use crate::sandbox::{CancelFlag, FailureKind, Sandbox, ScriptFailure};
 use crate::sealed::Sealer;
 
 /// The template's lock file: its dependencies, fetched once per version of it.
@@ -143,6 +143,11 @@ impl RustBuilder {
 
     /// The component for `source`, from the cache or built now.
     pub fn build(&self, source: &str) -> Result<Built, BuildError> {
+        self.build_cancellable(source, &CancelFlag::new())
+    }
+
+    /// [`build`](Self::build), stopped (with the whole jail) once `cancel` is set.
+    pub fn build_cancellable(&self, source: &str, cancel: &CancelFlag) -> Result<Built, BuildError> {
         if let Some(refusal) = refusals::first_refusal(source) {
             let traceback = format!("{PROGRAM_FILE}:{}: {}", refusal.line, refusal.message);
             return Err(BuildError::Program(failure(refusal.message, Some(refusal.line), traceback)));
@@ -181,37 +186,47 @@ impl RustBuilder {
             .map_err(|e| setup("cannot write", &config, e))?;
         let jail =
             jail::Jail { sysroot, read_only: vec![vendor], writable: vec![crate_dir.clone(), self.target_dir.clone()] };
-        let output =
-            process::cargo_build(&jail, &crate_dir, &self.target_dir, self.timeout).map_err(BuildError::Setup)?;
+        let output = process::cargo_build(&jail, &crate_dir, &self.target_dir, self.timeout, cancel)
+            .map_err(BuildError::Setup)?;
+        if output.cancelled {
+            return Err(BuildError::Program(failure(
+                "the build was cancelled before it ended".to_owned(),
+                None,
+                String::new(),
+            )));
+        }
         if output.timed_out {
             return Err(BuildError::Program(failure(
                 format!("the build passed its time limit of {} s and was stopped", self.timeout.as_secs()),
                 None,
-                output.stderr,
+                self.without_host_paths(&output.stderr, &jail.sysroot),
             )));
         }
         if !output.success {
+            let scrub = |text: &str| self.without_host_paths(text, &jail.sysroot);
             let errors = diagnostics::errors(&output.stdout, PROGRAM_FILE);
-            let rendered = errors.iter().map(|e| e.rendered.as_str()).collect::<Vec<_>>().join("\n");
-            // An error of the program points into it; one that does not (no `core` for
-            // the target, a broken toolchain) is the machine's.
+            let rendered = scrub(&errors.iter().map(|e| e.rendered.as_str()).collect::<Vec<_>>().join("\n"));
+            let stderr = scrub(output.stderr.trim_end());
             if let Some(limit) = stopped_by_a_limit(&output.stderr) {
                 return Err(BuildError::Program(failure(
                     format!(
                         "the build was stopped by its limits ({limit}): the program makes the compiler use too much"
                     ),
                     None,
-                    format!("{rendered}{}", output.stderr.trim_end()),
+                    format!("{rendered}{stderr}"),
                 )));
             }
-            let Some(first) = errors.iter().find(|e| e.line.is_some()) else {
-                return Err(BuildError::Setup(format!(
-                    "cargo failed, not at a line of the program (is the {WASM_TARGET} target installed? \
-                     `rustup target add {WASM_TARGET}`):\n{rendered}{}",
-                    output.stderr.trim_end()
-                )));
-            };
-            return Err(BuildError::Program(failure(first.message.clone(), first.line, rendered)));
+            // The toolchain, its target and the vendored dependencies were there (checked
+            // above), so what fails now is the program's doing, even where no error points
+            // at one of its lines (a link step, a build script it triggered).
+            return Err(BuildError::Program(match errors.iter().find(|e| e.line.is_some()) {
+                Some(first) => failure(scrub(&first.message), first.line, rendered),
+                None => failure(
+                    "the program does not build (the error is not at one of its lines)".to_owned(),
+                    None,
+                    format!("{rendered}{stderr}"),
+                ),
+            }));
         }
         let artifact = self.target_dir.join(ARTIFACT);
         let wasm = std::fs::read(&artifact).map_err(|e| setup("cannot read the built component", &artifact, e))?;
@@ -221,6 +236,27 @@ impl RustBuilder {
             let _ = atomic_write::write(&cached, &sealer.seal(SEAL_PURPOSE, &key, &wasm));
         }
         Ok(Built { wasm, compiled: true, rejected_cache })
+    }
+}
+
+impl RustBuilder {
+    /// `text` (the compiler's and linker's output) with the machine's paths put as
+    /// placeholders: the build folders, the toolchain and the home folder, so that a
+    /// message fed back to an LLM or an MCP client tells nothing of the host.
+    fn without_host_paths(&self, text: &str, sysroot: &Path) -> String {
+        let home = std::env::var("HOME").ok().filter(|home| home.len() > 1);
+        let mut replacements = vec![
+            (self.target_dir.display().to_string(), "<target>"),
+            (self.dir.display().to_string(), "<build>"),
+            (sysroot.display().to_string(), "<toolchain>"),
+        ];
+        replacements.extend(home.map(|home| (home, "~")));
+        // Longest first, so that a folder inside another is replaced as itself.
+        replacements.sort_by_key(|(path, _)| std::cmp::Reverse(path.len()));
+        replacements
+            .into_iter()
+            .filter(|(path, _)| path.len() > 1)
+            .fold(text.to_owned(), |text, (path, placeholder)| text.replace(&path, placeholder))
     }
 }
 

@@ -9,11 +9,14 @@ use std::time::{Duration, Instant};
 
 use super::WASM_TARGET;
 use super::jail::Jail;
+use crate::sandbox::CancelFlag;
 
 /// What a finished (or stopped) build printed.
 pub struct BuildOutput {
     pub success: bool,
     pub timed_out: bool,
+    /// Whoever started the build cancelled it, and it was stopped.
+    pub cancelled: bool,
     /// cargo's JSON messages.
     pub stdout: String,
     pub stderr: String,
@@ -82,8 +85,15 @@ pub fn vendored_config(vendor: &Path) -> String {
     )
 }
 
-/// Builds the template in the jail, offline; stops the whole process group past `timeout`.
-pub fn cargo_build(jail: &Jail, crate_dir: &Path, target_dir: &Path, timeout: Duration) -> Result<BuildOutput, String> {
+/// Builds the template in the jail, offline; stops the whole process group past
+/// `timeout` or once `cancel` is set (checked every 50 ms).
+pub fn cargo_build(
+    jail: &Jail,
+    crate_dir: &Path,
+    target_dir: &Path,
+    timeout: Duration,
+    cancel: &CancelFlag,
+) -> Result<BuildOutput, String> {
     let cargo = jail.sysroot.join("bin/cargo");
     let rustc = jail.sysroot.join("bin/rustc");
     let target = target_dir.display().to_string();
@@ -105,19 +115,19 @@ pub fn cargo_build(jail: &Jail, crate_dir: &Path, target_dir: &Path, timeout: Du
     let stdout = drain(child.stdout.take());
     let stderr = drain(child.stderr.take());
     let started = Instant::now();
-    let (success, timed_out) = loop {
+    let (success, timed_out, cancelled) = loop {
         match child.try_wait() {
-            Ok(Some(status)) => break (status.success(), false),
-            Ok(None) if started.elapsed() > timeout => {
+            Ok(Some(status)) => break (status.success(), false, false),
+            Ok(None) if started.elapsed() > timeout || cancel.is_cancelled() => {
                 stop_group(&mut child);
-                break (false, true);
+                break (false, !cancel.is_cancelled(), cancel.is_cancelled());
             }
             Ok(None) => std::thread::sleep(Duration::from_millis(50)),
             Err(e) => return Err(format!("cannot wait for cargo: {e}")),
         }
     };
     let text = |reader: std::thread::JoinHandle<String>| reader.join().unwrap_or_default();
-    Ok(BuildOutput { success, timed_out, stdout: text(stdout), stderr: text(stderr) })
+    Ok(BuildOutput { success, timed_out, cancelled, stdout: text(stdout), stderr: text(stderr) })
 }
 
 /// Most bytes kept of what a build prints on one stream: rustc's output reaches reports

@@ -13,13 +13,31 @@ pub struct Refusal {
     pub message: String,
 }
 
-/// Identifiers that name a macro reading a file or the environment of the building machine.
-const HOST_READING: &[(&str, &str)] = &[
+/// Identifiers that name a macro reading a file or the environment of the building
+/// machine, or putting code of its own choosing into the link.
+const REFUSED_NAMES: &[(&str, &str)] = &[
     ("include", "includes a file of the building machine"),
     ("include_str", "reads a file of the building machine"),
     ("include_bytes", "reads a file of the building machine"),
     ("env", "reads the building machine's environment"),
     ("option_env", "reads the building machine's environment"),
+    // Its `path:` and `inline:` read WIT from any file of the building machine, and a
+    // syntax error there quotes the file; the template generates the bindings itself.
+    ("wit_bindgen", "generates bindings from files of the building machine"),
+    ("global_asm", "puts raw assembly into the link"),
+    ("asm", "puts raw assembly into the program"),
+    ("naked_asm", "puts raw assembly into the program"),
+];
+
+/// Attributes that load a file or reach the linker: refused wherever they stand in an
+/// attribute (`cfg_attr` and `unsafe(...)` wrap them too).
+const REFUSED_ATTRIBUTES: &[(&str, &str)] = &[
+    ("path", "loads a module from a file of the building machine"),
+    ("link", "links a library of the building machine"),
+    ("link_name", "binds a symbol from outside the program"),
+    ("link_section", "places data in a section of the linker's choosing"),
+    ("link_ordinal", "binds a symbol from outside the program"),
+    ("linkage", "changes how the linker binds a symbol"),
 ];
 
 /// The first refused construct of `source`, or a refusal of a source that does not
@@ -45,7 +63,7 @@ fn walk(tokens: TokenStream) -> Option<Refusal> {
                 let name = ident.to_string();
                 let name = name.strip_prefix("r#").unwrap_or(&name);
                 let line = line_of(ident.span().start().line);
-                if let Some((_, why)) = HOST_READING.iter().find(|(refused, _)| *refused == name) {
+                if let Some((_, why)) = REFUSED_NAMES.iter().find(|(refused, _)| *refused == name) {
                     Some(Refusal { line, message: format!("`{name}` {why}; mortar programs may not name it") })
                 } else if name == "extern" && next_ident(&trees, index).as_deref() == Some("crate") {
                     Some(Refusal {
@@ -54,21 +72,20 @@ fn walk(tokens: TokenStream) -> Option<Refusal> {
                             "`extern crate` links a crate the template does not grant; mortar programs may not use it"
                                 .into(),
                     })
+                } else if name == "extern" && opens_a_block(&trees, index) {
+                    Some(Refusal {
+                        line,
+                        message: "an `extern` block declares functions from outside the program, for the linker to \
+                                  find; mortar programs may not use it"
+                            .into(),
+                    })
                 } else {
                     None
                 }
             }
-            // `#[path = "..."]` and `#![path = ...]`: the group after `#` (and `!`).
+            // `#[path = "..."]`, `#![link(...)]`, `#[cfg_attr(x, link_section = ...)]`.
             TokenTree::Group(group) if group.delimiter() == Delimiter::Bracket && is_attribute(&trees, index) => {
-                let first = group.stream().into_iter().next();
-                match first {
-                    Some(TokenTree::Ident(ident)) if ident == "path" => Some(Refusal {
-                        line: line_of(ident.span().start().line),
-                        message: "`#[path]` loads a module from a file of the building machine; mortar programs may not use it"
-                            .into(),
-                    }),
-                    _ => walk(group.stream()),
-                }
+                refused_attribute(group.stream()).or_else(|| walk(group.stream()))
             }
             TokenTree::Group(group) => walk(group.stream()),
             TokenTree::Punct(_) | TokenTree::Literal(_) => None,
@@ -78,6 +95,30 @@ fn walk(tokens: TokenStream) -> Option<Refusal> {
         }
     }
     None
+}
+
+/// The first refused attribute name inside an attribute's tokens, at any depth.
+fn refused_attribute(tokens: TokenStream) -> Option<Refusal> {
+    tokens.into_iter().find_map(|tree| match tree {
+        TokenTree::Ident(ident) => {
+            let name = ident.to_string();
+            REFUSED_ATTRIBUTES.iter().find(|(refused, _)| *refused == name).map(|(refused, why)| Refusal {
+                line: line_of(ident.span().start().line),
+                message: format!("`#[{refused}]` {why}; mortar programs may not use it"),
+            })
+        }
+        TokenTree::Group(group) => refused_attribute(group.stream()),
+        TokenTree::Punct(_) | TokenTree::Literal(_) => None,
+    })
+}
+
+/// Whether the `extern` at `index` opens a block (`extern "C" { ... }`, `extern { }`).
+fn opens_a_block(trees: &[TokenTree], index: usize) -> bool {
+    let mut next = index + 1;
+    if matches!(trees.get(next), Some(TokenTree::Literal(_))) {
+        next += 1;
+    }
+    matches!(trees.get(next), Some(TokenTree::Group(group)) if group.delimiter() == Delimiter::Brace)
 }
 
 /// Whether the bracket group at `index` is an attribute: after `#`, or after `#!`.
@@ -124,6 +165,28 @@ mod tests {
         assert_eq!(refused_line("#[path = \"/etc/x.rs\"]\nmod x;\n"), Some(1));
         assert_eq!(refused_line("#![path = \"/etc\"]\n"), Some(1));
         assert_eq!(refused_line("extern crate std as s;\n"), Some(1));
+        assert_eq!(refused_line("wit_bindgen::generate!({ world: \"x\", path: \"/usr/lib/os-release\" });"), Some(1));
+        assert_eq!(refused_line("use wit_bindgen as w;\nw::generate!({ inline: \"x\" });"), Some(1));
+    }
+
+    #[test]
+    fn reaching_the_linker_is_refused_at_its_line() {
+        assert_eq!(
+            refused_line("pub fn run() {}\n#[link(name = \"nothing\", kind = \"static\")]\nunsafe extern \"C\" {}\n"),
+            Some(2)
+        );
+        assert_eq!(refused_line("unsafe extern \"C\" {\n    fn abort();\n}\n"), Some(1));
+        assert_eq!(refused_line("extern {}\n"), Some(1));
+        assert_eq!(refused_line("#[unsafe(link_section = \".init\")]\nstatic X: u8 = 0;\n"), Some(1));
+        assert_eq!(refused_line("#[cfg_attr(all(), link_name = \"x\")]\nfn f() {}\n"), Some(1));
+        assert_eq!(refused_line("#[cfg_attr(all(), path = \"/etc/x.rs\")]\nmod x;\n"), Some(1));
+        assert_eq!(refused_line("std::arch::global_asm!(\"\");\n"), Some(1));
+    }
+
+    #[test]
+    fn extern_functions_of_the_program_itself_pass() {
+        assert_eq!(refused_line("pub extern \"C\" fn f() {}\npub fn run() {}\n"), None);
+        assert_eq!(refused_line("#[inline]\n#[must_use]\nfn f() -> u8 { 0 }\n"), None);
     }
 
     #[test]
