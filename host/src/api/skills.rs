@@ -16,14 +16,15 @@ impl Host for ApiHost {
     }
 }
 
-/// The bytes a skill value brought into the host.
+/// The bytes a skill value brought into the host: each element of a list counts with
+/// its length word, so that a list of empty strings or lists is not free.
 fn size(value: &Value) -> usize {
     match value {
         Value::None | Value::Flag(_) => 1,
         Value::Integer(_) | Value::Number(_) => 8,
         Value::Text(text) => text.len(),
         Value::Numbers(numbers) => numbers.len() * 8,
-        Value::Texts(texts) => texts.iter().map(String::len).sum(),
-        Value::NumberLists(lists) => lists.iter().map(|list| list.len() * 8).sum(),
+        Value::Texts(texts) => texts.iter().map(|text| 8 + text.len()).sum(),
+        Value::NumberLists(lists) => lists.iter().map(|list| 8 + list.len() * 8).sum(),
     }
 }
