@@ -5,6 +5,8 @@ Built by host/build/cpython.rs:
     componentize-py -d wit -w python-interpreter componentize app -p guests/cpython -o cpython.wasm
 """
 
+import sys
+
 import wit_world
 from componentize_py_types import Err
 
@@ -15,12 +17,23 @@ from mortar_guest import runner, sandbox, stdlib  # noqa: F401  (stdlib: bundlin
 
 sandbox.install()
 
+# The glue leaves sys.modules (its modules keep one another by reference): a program's
+# `sys.modules["mortar_guest.sandbox"]` finds nothing. See sandbox.install.
+# This module (in sys.modules as "app") keeps none of them by name either.
+for _name in [name for name in sys.modules if name == "mortar_guest" or name.startswith("mortar_guest.")]:
+    del sys.modules[_name]
+
 
 class WitWorld(wit_world.WitWorld):
     """The world's one export."""
 
+    _run = staticmethod(runner.run)
+
     def run_script(self, source, filename, limits):
         """Runs the script; a failure comes back as the WIT `failure` record."""
-        failure = runner.run(source, filename, limits)
+        failure = self._run(source, filename, limits)
         if failure is not None:
             raise Err(failure)
+
+
+del _name, runner, sandbox, stdlib

@@ -20,6 +20,9 @@ Monty tier raises:
   block the host thread in real time;
 * os._exit ends the script like sys.exit (a WASI exit would end the whole component
   with a trap, before the guest can report), os.abort likewise;
+* the glue's modules (mortar_guest.*) are taken out of sys.modules once built, and the
+  audit hook refuses what lists every object or traces every frame (gc.get_objects,
+  sys.settrace, ...), so that a program cannot reach the guard's state by name;
 * time.process_time reads the monotonic clock: wasi-libc emulates the CPU-time clock
   as "monotonic now minus the monotonic time at libc start", and libc started in the
   build's pre-init, so it would be negative and differ from build to build.
@@ -65,6 +68,15 @@ DENIED_EVENTS = (
     "ftplib.",
     "smtplib.",
     "webbrowser.",
+    # The glue's own state is reached through the objects and frames they list or trace
+    # (the guard's flag, the original import); see install() for what stays open.
+    "gc.get_objects",
+    "gc.get_referrers",
+    "gc.get_referents",
+    "sys._current_frames",
+    "sys.settrace",
+    "sys.setprofile",
+    "sys.addaudithook",
 )
 
 _active = False
@@ -178,7 +190,16 @@ _real_import = builtins.__import__
 
 def install():
     """Installs the hook and the patches; done once, at build time (they are in the
-    snapshot)."""
+    snapshot).
+
+    What stays open, and why it does not matter: a program can still reach the glue's
+    globals through what Python keeps reachable from any object (a robot function's
+    `__globals__`, a class found by `object.__subclasses__()`, `sys._getframe`, which
+    the glue itself needs for line numbers), and so switch this guard off. The guard
+    only makes the refusals clear: the Wasm wall stands without it, since the host
+    links no preopened folder, an empty environment and no network (the hostile
+    corpus switches the guard off and checks each).
+    """
     sys.addaudithook(_audit)
     time.sleep = sleep
     time.process_time = process_time
