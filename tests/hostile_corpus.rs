@@ -17,7 +17,10 @@
 //! output where no report was written. `monty` / `cpython` replace it per interpreter;
 //! `expect_one_of` lists words of which at least one must appear (outcomes that depend
 //! on the machine's speed, such as a work budget or the deadline, whichever comes first).
-//! A `[[file]]` case with `link` is a symbolic link to that path (`/dev/zero`).
+//! A `[[file]]` case with `link` is a symbolic link to that path (`/dev/zero`); one with
+//! `from` starts from that repository file, with each `replace` pair applied in order
+//! (task and robot files with one field made hostile); `beside` lists files written next
+//! to it (a robot file the task names, a symlink out of the task's folder), made alike.
 //!
 //! A command still running after [`KILL_AFTER`] is killed, and its case fails.
 
@@ -96,11 +99,50 @@ struct FileCase {
     /// The file is a symbolic link to this path instead.
     #[serde(default)]
     link: Option<String>,
+    /// The file starts as this repository file instead (`text` then unused).
+    #[serde(default)]
+    from: Option<String>,
+    /// `[old, new]` pairs replaced in order in the file's text.
+    #[serde(default)]
+    replace: Vec<[String; 2]>,
+    /// Files written beside it.
+    #[serde(default)]
+    beside: Vec<BesideFile>,
     /// The file's extension (`toml`, `py`, `wasm`, ...).
     extension: String,
     expect: Vec<String>,
     #[serde(default = "bad_input")]
     exit: i32,
+}
+
+/// A file beside a `[[file]]` case's input: `text`, or a repository file (`from`) with
+/// `replace` applied, or a symbolic link (`link`).
+#[derive(Deserialize)]
+struct BesideFile {
+    name: String,
+    #[serde(default)]
+    text: Option<String>,
+    #[serde(default)]
+    from: Option<String>,
+    #[serde(default)]
+    replace: Vec<[String; 2]>,
+    #[serde(default)]
+    link: Option<String>,
+}
+
+/// The text of a corpus file: `text` or the repository's `from`, with `{root}` standing
+/// for the repository and each `replace` pair applied.
+fn corpus_text(text: Option<&str>, from: Option<&str>, replace: &[[String; 2]]) -> String {
+    let root = crate::common::root();
+    let base = match from {
+        Some(from) => std::fs::read_to_string(root.join(from)).unwrap_or_else(|e| panic!("{from}: {e}")),
+        None => text.unwrap_or_default().to_owned(),
+    };
+    let root = root.display().to_string();
+    replace.iter().fold(base.replace("{root}", &root), |text, [old, new]| {
+        assert!(text.contains(old.as_str()), "the corpus replaces {old:?}, which the file does not hold");
+        text.replace(old.as_str(), &new.replace("{root}", &root))
+    })
 }
 
 #[derive(Deserialize)]
@@ -360,13 +402,24 @@ fn every_hostile_case_ends_classified_in_bounded_time_and_memory() {
         cases.push(Box::new(move || {
             let dir = scratch(&case.name);
             let file = dir.join(format!("input.{}", case.extension));
-            let root = crate::common::root().display().to_string();
+            for beside in &case.beside {
+                let path = dir.join(&beside.name);
+                match &beside.link {
+                    Some(target) => std::os::unix::fs::symlink(target, &path).unwrap(),
+                    None => {
+                        let text = corpus_text(beside.text.as_deref(), beside.from.as_deref(), &beside.replace);
+                        std::fs::write(&path, text).unwrap();
+                    }
+                }
+            }
             let bytes = match (&case.text, &case.bytes_hex) {
-                (Some(text), _) => text.replace("{root}", &root).into_bytes(),
+                (_, None) if case.text.is_some() || case.from.is_some() => {
+                    corpus_text(case.text.as_deref(), case.from.as_deref(), &case.replace).into_bytes()
+                }
                 (None, Some(hex)) => {
                     (0..hex.len() / 2).map(|i| u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).unwrap()).collect()
                 }
-                (None, None) => Vec::new(),
+                _ => Vec::new(),
             };
             match &case.link {
                 Some(target) => std::os::unix::fs::symlink(target, &file).unwrap(),
