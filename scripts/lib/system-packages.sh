@@ -33,7 +33,7 @@ ensure_system_packages() {
         fi
         sudo="sudo"
     fi
-    echo "mortar: installing the tests' system packages:$missing ($sudo apt-get install)" >&2
+    echo "mortar: installing the tests' system packages:$missing (${sudo:+sudo }apt-get install)" >&2
     # shellcheck disable=SC2086  # the list is words
     $sudo apt-get update -qq && $sudo apt-get install -y -qq --no-install-recommends $missing
 }
