@@ -111,6 +111,9 @@ struct FileCase {
     /// The file's extension (`toml`, `py`, `wasm`, ...).
     extension: String,
     expect: Vec<String>,
+    /// Words that must not appear in anything the command says (a secret of a file).
+    #[serde(default)]
+    absent: Vec<String>,
     #[serde(default = "bad_input")]
     exit: i32,
 }
@@ -432,7 +435,9 @@ fn every_hostile_case_ends_classified_in_bounded_time_and_memory() {
                 }
                 _ => run_program(&dir, "tasks/00-pick-and-place.toml", &file, &[]),
             };
-            judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, case.exit == 1, MAX_WALL)
+            let leaked = case.absent.iter().find(|word| said(&outcome).contains(word.as_str()));
+            let judged = judge(&case.name, &outcome, Expect::all(&case.expect), case.exit, case.exit == 1, MAX_WALL);
+            judged.or_else(|| leaked.map(|word| format!("{}: {word:?} was said", case.name)))
         }));
     }
     for case in corpus.reply {

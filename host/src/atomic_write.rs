@@ -18,9 +18,25 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Copies the regular file `from` to `to` as [`write`] writes: `from` is opened without
+/// following a symlink and must be a regular file (a symlink planted among files to be
+/// copied cannot bring in what it points to); a symlink at `to` is replaced.
+pub fn copy(from: &Path, to: &Path) -> std::io::Result<()> {
+    use std::io::Read;
+    use std::os::unix::fs::OpenOptionsExt;
+    let flags = (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32;
+    let mut file = std::fs::OpenOptions::new().read(true).custom_flags(flags).open(from)?;
+    if !file.metadata()?.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"));
+    }
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes)?;
+    write(to, &bytes)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::write;
+    use super::{copy, write};
 
     #[test]
     fn a_symlink_at_the_target_is_replaced_and_its_target_left_alone() {
@@ -47,5 +63,31 @@ mod tests {
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("report.json")]);
         assert_eq!(std::fs::read(&target).expect("read"), b"two");
+    }
+
+    #[test]
+    fn a_copy_refuses_a_symlink_or_a_fifo_and_replaces_a_symlink_at_its_target() {
+        let folder = tempfile::tempdir().expect("folder");
+        let secret = folder.path().join("secret.env");
+        std::fs::write(&secret, "KEY=hunter2").expect("secret");
+        let link = folder.path().join("reply.md");
+        std::os::unix::fs::symlink(&secret, &link).expect("symlink");
+        let copied = folder.path().join("copied.md");
+        assert!(copy(&link, &copied).is_err(), "a symlink is not copied");
+        assert!(!copied.exists());
+        let fifo = folder.path().join("fifo");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo").success());
+        assert!(copy(&fifo, &copied).is_err(), "a FIFO is not copied, and opening it does not wait");
+        let real = folder.path().join("program.py");
+        std::fs::write(&real, "print(1)").expect("program");
+        let planted = folder.path().join("final.py");
+        std::os::unix::fs::symlink(&secret, &planted).expect("symlink");
+        copy(&real, &planted).expect("copied");
+        assert_eq!(
+            std::fs::read_to_string(&secret).expect("secret"),
+            "KEY=hunter2",
+            "the planted link's target is untouched"
+        );
+        assert_eq!(std::fs::read_to_string(&planted).expect("final"), "print(1)");
     }
 }

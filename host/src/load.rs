@@ -62,6 +62,33 @@ pub fn toml_file<T: DeserializeOwned>(path: &Path) -> Result<T, LoadError> {
     })
 }
 
+/// Reads and deserializes a TOML file that another input file names (a task's robot
+/// file, a robot's tool file). Its errors give the line, the column and what is wrong,
+/// but never quote the file's lines: the path is the naming file's to choose, and may
+/// lead to any file of the machine.
+pub fn referenced_toml_file<T: DeserializeOwned>(path: &Path) -> Result<T, LoadError> {
+    let text = text_file(path)?;
+    toml::from_str(&text).map_err(|error| {
+        let place = error.span().map_or_else(String::new, |span| {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = before.iter().filter(|&&byte| byte == b'\n').count() + 1;
+            let column = before.iter().rev().take_while(|&&byte| byte != b'\n').count() + 1;
+            format!(" at line {line}, column {column}")
+        });
+        LoadError::Parse { path: path.to_path_buf(), message: format!("TOML parse error{place}: {}", error.message()) }
+    })
+}
+
+/// Checks that a file named in field `field` has the extension `extension` (`toml`,
+/// `urdf`): a robot, tool or URDF path cannot name any other file of the machine.
+pub fn check_extension(field: &str, name: &str, extension: &str) -> Result<(), (String, String)> {
+    if Path::new(name).extension().is_some_and(|e| e == extension) {
+        Ok(())
+    } else {
+        Err((field.to_owned(), format!("must name a .{extension} file, got {name:?}")))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,5 +119,25 @@ mod tests {
     fn a_parse_error_quotes_its_line_escaped() {
         let error = LoadError::Parse { path: "task.toml".into(), message: "2 | \u{1b}[31mrobot = 3".into() };
         assert_eq!(error.to_string(), "task.toml: 2 | \\u{1b}[31mrobot = 3");
+    }
+
+    #[test]
+    fn a_referenced_file_s_error_names_its_place_but_quotes_none_of_it() {
+        let dir = std::env::temp_dir().join(format!("mortar-load-ref-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a scratch folder");
+        let path = dir.join("secret.toml");
+        std::fs::write(&path, "[robot]\nname = \"x\"\nOPENAI_API_KEY=sk-hunter2-secret\n").expect("written");
+        let error = referenced_toml_file::<toml::Value>(&path).expect_err("not TOML").to_string();
+        assert!(error.contains("TOML parse error at line 3, column"), "{error}");
+        assert!(!error.contains("hunter2"), "{error}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_robot_tool_or_urdf_path_must_have_its_extension() {
+        assert!(check_extension("robot", "../robots/x.toml", "toml").is_ok());
+        let (field, problem) = check_extension("robot", "/etc/passwd", "toml").expect_err("refused");
+        assert_eq!((field.as_str(), problem.as_str()), ("robot", "must name a .toml file, got \"/etc/passwd\""));
+        assert!(check_extension("urdf", "/tmp/secret.env", "urdf").is_err());
     }
 }

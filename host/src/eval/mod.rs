@@ -362,7 +362,9 @@ fn finished(dir: &Path) -> bool {
     Transcript::at(dir).read().is_ok_and(|events| events.iter().any(|event| matches!(event, Event::End { .. })))
 }
 
-/// Copies a cell's folder (files and subfolders) over `to`, replacing what was there.
+/// Copies a cell's folder (files and subfolders) over `to`, replacing what was there. A
+/// symlink or anything else not a regular file in it is refused, naming it: a shard
+/// folder is input, and a link there must not bring a file of the machine into the results.
 fn copy_folder(from: &Path, to: &Path) -> Result<(), EvalError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -375,10 +377,11 @@ fn copy_folder(from: &Path, to: &Path) -> Result<(), EvalError> {
     for entry in std::fs::read_dir(from).map_err(io(from))? {
         let entry = entry.map_err(io(from))?;
         let (source, target) = (entry.path(), to.join(entry.file_name()));
+        // The entry's own type: a symlink is neither a folder to enter nor a file to copy.
         if entry.file_type().map_err(io(&source))?.is_dir() {
             copy_folder(&source, &target)?;
         } else {
-            std::fs::copy(&source, &target).map_err(io(&source))?;
+            crate::atomic_write::copy(&source, &target).map_err(io(&source))?;
         }
     }
     Ok(())

@@ -234,6 +234,17 @@ fn module_name(task: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_name_the_module_declares_or_uses_is_refused_as_a_signal() {
+        use crate::robot::controller::is_taken_in_rapid;
+        for name in [TOOL, ZONE, START_SPEED, "jStart", "main", "p1", "j12", "sp140", "wobj0", "fine"] {
+            assert!(is_taken_in_rapid(name), "{name}");
+        }
+        for instruction in ["MoveAbsJ", "MoveL", "MoveJ", "SetDO", "WaitDI", "WaitTime"] {
+            assert!(is_taken_in_rapid(instruction), "{instruction}");
+        }
+    }
     use crate::robot::kinematics::irb6700;
 
     #[test]

@@ -194,7 +194,7 @@ impl<'a> FeedbackLoop<'a> {
         if let Some(round) = final_round {
             let from = self.round_dir(round).join(self.program_file());
             let to = self.settings.out_dir.join(format!("final.{}", self.settings.options.language.extension()));
-            std::fs::copy(&from, &to).map_err(|source| self.io(&to, source))?;
+            crate::atomic_write::copy(&from, &to).map_err(|source| self.io(&to, source))?;
         }
         self.transcript.append(&Event::End { met, rounds, final_round })?;
         Ok(LoopOutcome {

@@ -113,6 +113,7 @@ impl Arm {
             field: format!("arm.{field}"),
             problem,
         };
+        crate::load::check_extension("urdf", &file.urdf, "urdf").map_err(invalid)?;
         let urdf_path = robot_file.parent().unwrap_or(Path::new(".")).join(&file.urdf);
         let chain = UrdfChain::load(&urdf_path, &file.flange_link)?;
         let joints = joint_limits(&chain, &file.motion.joint_accel_deg_s2)

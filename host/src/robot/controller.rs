@@ -9,6 +9,109 @@ use serde::Deserialize;
 /// The longest identifier RAPID allows, characters.
 const MAX_RAPID_NAME: usize = 32;
 
+/// RAPID's reserved words: none may name a signal (RAPID ignores case).
+const RAPID_RESERVED: &[&str] = &[
+    "ALIAS",
+    "AND",
+    "BACKWARD",
+    "CASE",
+    "CONNECT",
+    "CONST",
+    "DEFAULT",
+    "DIV",
+    "DO",
+    "ELSE",
+    "ELSEIF",
+    "ENDFOR",
+    "ENDFUNC",
+    "ENDIF",
+    "ENDMODULE",
+    "ENDPROC",
+    "ENDRECORD",
+    "ENDTEST",
+    "ENDTRAP",
+    "ENDWHILE",
+    "ERROR",
+    "EXIT",
+    "FALSE",
+    "FOR",
+    "FROM",
+    "FUNC",
+    "GOTO",
+    "IF",
+    "INOUT",
+    "LOCAL",
+    "MOD",
+    "MODULE",
+    "NOSTEPIN",
+    "NOT",
+    "NOVIEW",
+    "OR",
+    "PERS",
+    "PROC",
+    "RAISE",
+    "READONLY",
+    "RECORD",
+    "RETRY",
+    "RETURN",
+    "STEP",
+    "SYSMODULE",
+    "TEST",
+    "THEN",
+    "TO",
+    "TRAP",
+    "TRUE",
+    "TRYNEXT",
+    "UNDO",
+    "VAR",
+    "VIEWONLY",
+    "WHILE",
+    "WITH",
+    "XOR",
+];
+
+/// What an exported RAPID module declares or uses besides the signals: its procedure,
+/// its tool and start, the controller's predefined data and the instructions and types
+/// it writes (export/rapid.rs checks that this list covers them). Targets and speeds
+/// are `p`, `j` or `sp` and a number, predefined speeds and zones `v` or `z` and one.
+const RAPID_TAKEN: &[&str] = &[
+    "main",
+    "jStart",
+    "tMortar",
+    "wobj0",
+    "tool0",
+    "load0",
+    "fine",
+    "vmax",
+    "MoveL",
+    "MoveJ",
+    "MoveAbsJ",
+    "SetDO",
+    "WaitDI",
+    "WaitTime",
+    "robtarget",
+    "jointtarget",
+    "speeddata",
+    "zonedata",
+    "tooldata",
+    "num",
+    "bool",
+    "string",
+];
+const RAPID_NUMBERED: &[&str] = &["p", "j", "sp", "v", "z"];
+
+/// Whether `name` would clash with a word or a name of an exported RAPID module.
+pub fn is_taken_in_rapid(name: &str) -> bool {
+    let same = |word: &&str| word.eq_ignore_ascii_case(name);
+    let numbered = |prefix: &&str| {
+        name.len() > prefix.len()
+            && name.is_char_boundary(prefix.len())
+            && name[..prefix.len()].eq_ignore_ascii_case(prefix)
+            && name[prefix.len()..].bytes().all(|b| b.is_ascii_digit())
+    };
+    RAPID_RESERVED.iter().any(same) || RAPID_TAKEN.iter().any(same) || RAPID_NUMBERED.iter().any(numbered)
+}
+
 /// The tool flange's digital outputs on a UR arm (`set_tool_digital_out`).
 const UR_TOOL_OUTPUTS: std::ops::RangeInclusive<u8> = 0..=1;
 
@@ -53,6 +156,17 @@ impl ControllerSection {
             ("rapid_suction_signal", &self.rapid_suction_signal),
             ("rapid_signal_input", &self.rapid_signal_input),
         ] {
+            if let Some(name) = name
+                && is_taken_in_rapid(name)
+            {
+                return Err((
+                    format!("controller.{field}"),
+                    format!(
+                        "{name:?} is a RAPID reserved word or a name the exported module declares or uses \
+                         (main, tMortar, jStart, p1, sp1, wobj0, v100, ...); name the controller's signal"
+                    ),
+                ));
+            }
             if let Some(name) = name
                 && !is_rapid_identifier(name)
             {
@@ -105,6 +219,20 @@ pub fn is_rapid_identifier(name: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_signal_name_that_is_a_reserved_word_or_a_name_of_the_module_is_refused() {
+        for name in ["ENDPROC", "module", "main", "p2", "SP14", "tMortar", "wobj0", "v1000", "z5", "SetDO", "fine"] {
+            let section = ControllerSection { rapid_gripper_signal: Some(name.into()), ..Default::default() };
+            let (field, problem) = section.validate().expect_err(name);
+            assert_eq!(field, "controller.rapid_gripper_signal");
+            assert!(problem.contains("reserved word"), "{problem}");
+        }
+        for name in ["doGripper", "do_vacuum", "p", "points2", "zone_a"] {
+            let section = ControllerSection { rapid_gripper_signal: Some(name.into()), ..Default::default() };
+            assert!(section.validate().is_ok(), "{name}");
+        }
+    }
 
     #[test]
     fn a_signal_name_that_is_not_a_rapid_identifier_is_refused_naming_the_field() {

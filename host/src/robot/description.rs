@@ -118,7 +118,7 @@ pub struct ToolSection {
 impl ToolSection {
     /// Loads and checks a tool file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
-        let tool: ToolSection = load::toml_file(path)?;
+        let tool: ToolSection = load::referenced_toml_file(path)?;
         tool.validate().map_err(|(field, problem)| LoadError::Invalid { path: path.to_path_buf(), field, problem })?;
         Ok(tool)
     }
@@ -169,11 +169,12 @@ pub struct EnergySection {
 impl RobotDescription {
     /// Loads and validates a robot file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
-        let file: RobotFile = load::toml_file(path)?;
-        let folder = path.parent().unwrap_or(Path::new("."));
-        let tool = ToolSection::load(&folder.join(&file.robot.tool))?;
+        let file: RobotFile = load::referenced_toml_file(path)?;
         let invalid =
             |(field, problem): (String, String)| LoadError::Invalid { path: path.to_path_buf(), field, problem };
+        load::check_extension("robot.tool", &file.robot.tool, "toml").map_err(invalid)?;
+        let folder = path.parent().unwrap_or(Path::new("."));
+        let tool = ToolSection::load(&folder.join(&file.robot.tool))?;
         let arm = match file.arm {
             Some(arm) => Some(Arm::load(arm, path)?),
             None => None,

@@ -29,15 +29,22 @@ const REFUSED_NAMES: &[(&str, &str)] = &[
     ("naked_asm", "puts raw assembly into the program"),
 ];
 
-/// Attributes that load a file or reach the linker: refused wherever they stand in an
-/// attribute (`cfg_attr` and `unsafe(...)` wrap them too).
-const REFUSED_ATTRIBUTES: &[(&str, &str)] = &[
-    ("path", "loads a module from a file of the building machine"),
-    ("link", "links a library of the building machine"),
-    ("link_name", "binds a symbol from outside the program"),
-    ("link_section", "places data in a section of the linker's choosing"),
-    ("link_ordinal", "binds a symbol from outside the program"),
-    ("linkage", "changes how the linker binds a symbol"),
+/// Attributes that load a file or reach the linker, and the one lint whose `allow` lets
+/// constant evaluation run on past rustc's own limit (it would keep the compiler busy
+/// for the build's whole time limit): refused wherever they stand in an attribute
+/// (`cfg_attr` and `unsafe(...)` wrap them too). Each with how messages show it.
+const REFUSED_ATTRIBUTES: &[(&str, &str, &str)] = &[
+    ("path", "`#[path]`", "loads a module from a file of the building machine"),
+    ("link", "`#[link]`", "links a library of the building machine"),
+    ("link_name", "`#[link_name]`", "binds a symbol from outside the program"),
+    ("link_section", "`#[link_section]`", "places data in a section of the linker's choosing"),
+    ("link_ordinal", "`#[link_ordinal]`", "binds a symbol from outside the program"),
+    ("linkage", "`#[linkage]`", "changes how the linker binds a symbol"),
+    (
+        "long_running_const_eval",
+        "`allow(long_running_const_eval)`",
+        "lets constant evaluation run on past the compiler's limit",
+    ),
 ];
 
 /// The first refused construct of `source`, or a refusal of a source that does not
@@ -102,9 +109,9 @@ fn refused_attribute(tokens: TokenStream) -> Option<Refusal> {
     tokens.into_iter().find_map(|tree| match tree {
         TokenTree::Ident(ident) => {
             let name = ident.to_string();
-            REFUSED_ATTRIBUTES.iter().find(|(refused, _)| *refused == name).map(|(refused, why)| Refusal {
+            REFUSED_ATTRIBUTES.iter().find(|(refused, ..)| *refused == name).map(|(_, shown, why)| Refusal {
                 line: line_of(ident.span().start().line),
-                message: format!("`#[{refused}]` {why}; mortar programs may not use it"),
+                message: format!("{shown} {why}; mortar programs may not use it"),
             })
         }
         TokenTree::Group(group) => refused_attribute(group.stream()),
@@ -181,6 +188,8 @@ mod tests {
         assert_eq!(refused_line("#[cfg_attr(all(), link_name = \"x\")]\nfn f() {}\n"), Some(1));
         assert_eq!(refused_line("#[cfg_attr(all(), path = \"/etc/x.rs\")]\nmod x;\n"), Some(1));
         assert_eq!(refused_line("std::arch::global_asm!(\"\");\n"), Some(1));
+        assert_eq!(refused_line("#[allow(long_running_const_eval)]\nconst X: u64 = 0;\n"), Some(1));
+        assert_eq!(refused_line("#![expect(long_running_const_eval)]\n"), Some(1));
     }
 
     #[test]

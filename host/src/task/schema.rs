@@ -166,6 +166,10 @@ impl TaskFile {
         self.check_counts()?;
         self.check_names()?;
         check_beside_the_task("reference_program", &self.reference_program)?;
+        crate::load::check_extension("robot", &self.robot, "toml")?;
+        if let Some(tool) = &self.tool {
+            crate::load::check_extension("tool", tool, "toml")?;
+        }
         let mut kinds = HashSet::new();
         for (i, material) in self.materials.iter().enumerate() {
             if !kinds.insert(material.kind.as_str()) {
