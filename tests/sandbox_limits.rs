@@ -68,6 +68,26 @@ fn the_number_of_robot_calls_is_capped() {
 }
 
 #[test]
+fn past_the_error_cap_the_error_that_ended_the_run_is_still_listed_and_the_rest_counted() {
+    // 150 refused calls (an object that does not exist, caught), then the call limit.
+    let limits = Limits { max_host_calls: 150, ..Limits::default() };
+    let source =
+        "while True:\n    try:\n        get_pick_position('no_such_brick')\n    except Exception:\n        pass\n";
+    let report = report_json(&run_with(source, limits));
+    assert_eq!(report["termination"]["kind"], "host_call_limit", "{report:#}");
+    let listed = report["errors"].as_array().unwrap();
+    assert_eq!(listed.len(), mortar::metrics::MAX_REPORTED_ERRORS);
+    let last = listed.last().unwrap();
+    assert_eq!(last["category"], "runtime", "{last}");
+    assert!(last["message"].as_str().unwrap().contains("more than 150 robot API calls"), "{last}");
+    let dropped = report["errors_dropped"].as_u64().unwrap();
+    let by_category: u64 =
+        report["errors_dropped_by_category"].as_object().unwrap().values().filter_map(|v| v.as_u64()).sum();
+    assert_eq!(dropped, by_category, "{report:#}");
+    assert_eq!(report["errors_dropped_by_category"]["wrong_parameter"].as_u64(), Some(51), "{report:#}");
+}
+
+#[test]
 fn the_host_keeps_working_after_a_trap() {
     let _ = run_with("x = [0] * 10**9\n", Limits::default());
     let _ = run_with("while True:\n    pass\n", Limits::default());

@@ -18,7 +18,7 @@ use crate::sandbox::{Ended, FailureKind, Limits, SandboxTiming, ScriptFailure, T
 use crate::task::{ConditionCategory, Task};
 
 /// The four error types of the paper.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ErrorCategory {
     Syntax,
@@ -97,9 +97,13 @@ pub struct Report<'a> {
     pub condition_recall: f64,
     pub conditions: Vec<ConditionReport>,
     pub errors: Vec<ErrorReport>,
-    /// Errors after the first [`MAX_REPORTED_ERRORS`], counted, not listed.
+    /// Errors past [`MAX_REPORTED_ERRORS`], counted, not listed (the one that ended the
+    /// run is always listed).
     #[serde(skip_serializing_if = "is_zero")]
     pub errors_dropped: usize,
+    /// The same, by category.
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub errors_dropped_by_category: std::collections::BTreeMap<ErrorCategory, usize>,
     pub termination: Termination,
     pub trace: Vec<TraceRecord<'a>>,
     pub working_time_s: f64,
@@ -175,10 +179,10 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
         .collect();
     let statuses: Vec<Status> = conditions.iter().map(|c| c.status).collect();
     let condition_recall = verdict::recall(&statuses);
-    let mut errors = classify_errors(cell, ended, &conditions);
+    let (errors, ending) = classify_errors(cell, ended, &conditions);
     let met = verdict::task_met(executable, &statuses, errors.len());
-    let errors_dropped = errors.len().saturating_sub(MAX_REPORTED_ERRORS);
-    errors.truncate(MAX_REPORTED_ERRORS);
+    let (errors, errors_dropped_by_category) = capped(errors, ending);
+    let errors_dropped = errors_dropped_by_category.values().sum();
     let termination = match ended {
         Ended::Completed => Termination::Completed,
         Ended::ScriptFailed(failure) => Termination::Failed(failure.clone()),
@@ -196,6 +200,7 @@ pub fn build_report<'a>(facts: RunFacts<'a>) -> Report<'a> {
         conditions,
         errors,
         errors_dropped,
+        errors_dropped_by_category,
         termination,
         trace: cell.trace().iter().enumerate().map(|(i, e)| e.record(i, &task.robot)).collect(),
         working_time_s: cell.clock_s(),
@@ -221,10 +226,37 @@ fn refusal_category(error: &ActionError) -> ErrorCategory {
     if error.kind.is_wrong_action() { ErrorCategory::WrongAction } else { ErrorCategory::WrongParameter }
 }
 
+/// The first [`MAX_REPORTED_ERRORS`] of `errors`, always with the one at `ending` (the
+/// error that ended the run) among them, and how many of each category were left out.
+fn capped(
+    errors: Vec<ErrorReport>,
+    ending: Option<usize>,
+) -> (Vec<ErrorReport>, std::collections::BTreeMap<ErrorCategory, usize>) {
+    let mut dropped = std::collections::BTreeMap::new();
+    if errors.len() <= MAX_REPORTED_ERRORS {
+        return (errors, dropped);
+    }
+    // Room for the ending error when it lies past the cap.
+    let room = match ending {
+        Some(index) if index >= MAX_REPORTED_ERRORS => MAX_REPORTED_ERRORS - 1,
+        _ => MAX_REPORTED_ERRORS,
+    };
+    let mut kept = Vec::with_capacity(MAX_REPORTED_ERRORS);
+    for (index, error) in errors.into_iter().enumerate() {
+        if index < room || Some(index) == ending {
+            kept.push(error);
+        } else {
+            *dropped.entry(error.category).or_insert(0) += 1;
+        }
+    }
+    (kept, dropped)
+}
+
 /// The errors of a run: every refused action, the way the program ended, and every
-/// unmet condition that is not already one of those errors. A run that stopped early
-/// counts only the conditions it visibly violated, not those it never got to.
-fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -> Vec<ErrorReport> {
+/// unmet condition that is not already one of those errors, with the index of the
+/// error that ended the run, if one did. A run that stopped early counts only the
+/// conditions it visibly violated, not those it never got to.
+fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -> (Vec<ErrorReport>, Option<usize>) {
     let mut errors: Vec<ErrorReport> = cell
         .trace()
         .iter()
@@ -243,6 +275,7 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
             errors.push(ErrorReport { category: ErrorCategory::Runtime, message: trap.message.clone(), line: None })
         }
     }
+    let ending = (!matches!(ended, Ended::Completed)).then(|| errors.len().saturating_sub(1));
     let counted = |c: &&ConditionReport| c.status == Status::Unmet && !c.mirrors_refusals;
     errors.extend(conditions.iter().filter(counted).map(|c| ErrorReport {
         category: match c.category {
@@ -252,7 +285,7 @@ fn classify_errors(cell: &Cell, ended: &Ended, conditions: &[ConditionReport]) -
         message: format!("condition {} not met: {} ({})", c.id, c.description, c.detail),
         line: c.line,
     }));
-    errors
+    (errors, ending)
 }
 
 /// Adds the failure that ended the script. A refusal that escaped uncaught is the last
@@ -273,4 +306,42 @@ fn attach_failure(errors: &mut Vec<ErrorReport>, cell: &Cell, failure: &ScriptFa
         }
     }
     errors.push(ErrorReport { category, message: failure.message.clone(), line: failure.line });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{ErrorCategory, ErrorReport, MAX_REPORTED_ERRORS, capped};
+
+    fn error(category: ErrorCategory, message: &str) -> ErrorReport {
+        ErrorReport { category, message: message.to_owned(), line: None }
+    }
+
+    #[test]
+    fn a_capped_list_keeps_the_error_that_ended_the_run_and_counts_the_rest_by_category() {
+        let mut errors: Vec<ErrorReport> =
+            (0..150).map(|i| error(ErrorCategory::WrongParameter, &format!("refusal {i}"))).collect();
+        errors.push(error(ErrorCategory::Runtime, "the program made more than 150 robot API calls"));
+        errors.push(error(ErrorCategory::WrongAction, "condition x not met"));
+        let (kept, dropped) = capped(errors, Some(150));
+        assert_eq!(kept.len(), MAX_REPORTED_ERRORS);
+        assert_eq!(kept.last().map(|e| e.message.as_str()), Some("the program made more than 150 robot API calls"));
+        assert_eq!(kept[MAX_REPORTED_ERRORS - 2].message, "refusal 98");
+        assert_eq!(dropped.get(&ErrorCategory::WrongParameter), Some(&51));
+        assert_eq!(dropped.get(&ErrorCategory::WrongAction), Some(&1));
+        assert_eq!(dropped.get(&ErrorCategory::Runtime), None);
+        let json = serde_json::to_value(&dropped).expect("serializes");
+        assert_eq!(json, serde_json::json!({"wrong_action": 1, "wrong_parameter": 51}));
+    }
+
+    #[test]
+    fn a_list_within_the_cap_or_an_ending_within_it_is_kept_as_it_is() {
+        let errors = vec![error(ErrorCategory::Syntax, "a"), error(ErrorCategory::Runtime, "b")];
+        let (kept, dropped) = capped(errors.clone(), Some(1));
+        assert_eq!((kept, dropped.len()), (errors, 0));
+        let many: Vec<ErrorReport> = (0..120).map(|i| error(ErrorCategory::Runtime, &i.to_string())).collect();
+        let (kept, dropped) = capped(many, Some(3));
+        assert_eq!(kept.len(), MAX_REPORTED_ERRORS);
+        assert_eq!(kept[99].message, "99");
+        assert_eq!(dropped.get(&ErrorCategory::Runtime), Some(&20));
+    }
 }
