@@ -136,3 +136,33 @@ fn the_report_names_the_interpreter_only_for_python() {
     assert_eq!(report["interpreter"], "monty");
     assert!(report.get("interpreter_fallback").is_none());
 }
+
+#[test]
+fn arguments_the_guest_refuses_are_counted_in_the_trace_with_their_line_under_both_interpreters() {
+    // A name where a pose goes and a pose of five numbers, each caught by the program:
+    // the guest's converters refuse them before any robot call, and the host counts them
+    // as it counts its own refusals (a NaN, which the host refuses, for comparison).
+    let source = "\
+for pose in ['brick_1', [1.0, 2.0, 3.0, 0.0, 0.0], [float('nan')] * 6]:
+    try:
+        move_to(pose)
+    except ValueError as error:
+        print(type(error).__name__)
+";
+    for python in INTERPRETERS {
+        let report = report_in(python, source);
+        assert_eq!(report["output"], "ValueError\nValueError\nValueError\n", "{python:?}: {report:#}");
+        let trace = report["trace"].as_array().unwrap();
+        assert_eq!(trace.len(), 3, "{python:?}: {trace:#?}");
+        for entry in trace {
+            assert_eq!(entry["action"], "move_to", "{python:?}: {entry}");
+            assert_eq!(entry["outcome"], "refused", "{python:?}: {entry}");
+            assert_eq!(entry["line"], 3, "{python:?}: {entry}");
+        }
+        let refusals: Vec<_> =
+            errors(&report).into_iter().filter(|(category, ..)| category == "wrong_parameter").collect();
+        assert!(refusals.len() >= 3, "{python:?}: {refusals:?}");
+        assert!(refusals.iter().take(3).all(|(_, line, _)| *line == Some(3)), "{python:?}: {refusals:?}");
+        assert!(crate::common::unmet(&report).contains(&"no-refusals".to_owned()), "{python:?}: {report:#}");
+    }
+}

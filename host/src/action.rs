@@ -46,6 +46,50 @@ pub enum Action {
     WaitForSignal,
     /// Simulated time passes with the robot standing still (the program's `time.sleep`).
     Sleep(f64),
+    /// A call the guest refused before making it, its arguments not of the types the
+    /// function takes (a pose that is not six numbers): counted as the host's refusals
+    /// are, a wrong parameter at its line. `function` is the robot function's name.
+    MalformedCall {
+        function: &'static str,
+        message: String,
+    },
+}
+
+/// The robot functions a program may call, by their Python names: what a
+/// [`Action::MalformedCall`] may name (any other name is kept as `unknown_function`).
+pub const ROBOT_FUNCTIONS: &[&str] = &[
+    "get_area_position",
+    "get_pick_position",
+    "get_place_position",
+    "move_to",
+    "move_joints",
+    "go_home",
+    "slide_to",
+    "lift_to",
+    "close_gripper",
+    "open_gripper",
+    "turn_on_suction_pump",
+    "turn_off_suction_pump",
+    "check_gripper",
+    "navigate_to",
+    "fly_to",
+    "is_holding",
+    "get_current_pose",
+    "get_current_joints",
+    "set_max_velocity_scaling_factor",
+    "plan_to_pose",
+    "plan_to_joints",
+    "compute_cartesian_path",
+    "execute",
+    "take_off",
+    "land",
+    "wait_for_signal",
+    "sleep",
+];
+
+/// The static name of the robot function `name`, or `unknown_function`.
+pub fn robot_function(name: &str) -> &'static str {
+    ROBOT_FUNCTIONS.iter().copied().find(|known| *known == name).unwrap_or("unknown_function")
 }
 
 /// The longest wait one `sleep` may ask for, or a person's step may take, seconds: an
@@ -95,6 +139,7 @@ impl Action {
             Action::Land => "land",
             Action::WaitForSignal => "wait_for_signal",
             Action::Sleep(_) => "sleep",
+            Action::MalformedCall { function, .. } => function,
         }
     }
 
@@ -150,6 +195,7 @@ impl Action {
             }
             Action::SetVelocityScaling(factor) => json!({ "factor": factor }),
             Action::Sleep(seconds) => json!({ "seconds": seconds }),
+            Action::MalformedCall { message, .. } => json!({ "refused_by_the_guest": message }),
             Action::PlanToJoints(joints) => json!({ "joints": joints }),
             Action::ComputeCartesianPath(waypoints) => {
                 json!({ "waypoints": waypoints.iter().map(Pose::as_array).collect::<Vec<_>>() })
@@ -239,5 +285,25 @@ mod tests {
         assert_eq!(shown(-5.0), "-5");
         assert_eq!(shown(0.25), "0.25");
         assert_eq!(shown(f64::INFINITY), "inf");
+    }
+}
+
+#[cfg(test)]
+mod robot_function_tests {
+    use super::{ROBOT_FUNCTIONS, robot_function};
+
+    #[test]
+    fn every_function_of_the_robot_api_s_wit_is_a_robot_function_by_its_python_name() {
+        let wit = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../wit");
+        for interface in ["arm", "perception", "effector", "mobility", "motion", "collaboration"] {
+            let text = std::fs::read_to_string(wit.join(format!("{interface}.wit"))).expect("the WIT file");
+            for line in text.lines() {
+                let Some((name, _)) = line.trim().split_once(": func") else { continue };
+                let python = name.replace('-', "_");
+                assert!(ROBOT_FUNCTIONS.contains(&python.as_str()), "{interface}: {python}");
+            }
+        }
+        assert_eq!(robot_function("move_to"), "move_to");
+        assert_eq!(robot_function("rm -rf /"), "unknown_function");
     }
 }

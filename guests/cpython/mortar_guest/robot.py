@@ -8,7 +8,7 @@ raised as the Python exception `exception_for` picks.
 """
 
 from componentize_py_types import Err
-from wit_world.imports import arm, collaboration, effector, mobility, motion, perception
+from wit_world.imports import arm, collaboration, console, effector, mobility, motion, perception
 from wit_world.imports import types as wit_types
 
 from . import convert
@@ -132,6 +132,8 @@ def make(run, name, wit_function, params, result):
         try:
             converted = [kind(value, f"argument '{param}'") for kind, value, param in zip(kinds, values, names)]
         except convert.ConvertError as error:
+            # Counted by the host as its own refusals are, then raised here.
+            console.refused_arguments(name, str(error))
             refuse(run, name, wit_types.ActionError_InvalidArgument(str(error)))
         try:
             returned = wit_function(*converted)

@@ -100,7 +100,11 @@ pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObjec
             Kind::Numbers => convert::number_list(value, &what).map(Arg::Numbers),
             Kind::Poses => convert::pose_list(value).map(Arg::Poses),
         }
-        .map_err(|message| CallError::Action(ActionError::InvalidArgument(message)))?;
+        .map_err(|message| {
+            // Counted by the host as its own refusals are, then raised here.
+            crate::mortar::robot::console::refused_arguments(name, &message);
+            CallError::Action(ActionError::InvalidArgument(message))
+        })?;
         converted.push(arg);
     }
     dispatch(name, &converted).map_err(CallError::Action)

@@ -25,6 +25,7 @@ pub fn size(action: &Action) -> usize {
         Action::GetPlacePosition { object, .. } => object.len() + 8,
         Action::PlanToJoints(joints) => joints.len() * 8,
         Action::ComputeCartesianPath(waypoints) => waypoints.len() * POSE_BYTES,
+        Action::MalformedCall { message, .. } => message.len(),
         _ => POSE_BYTES,
     }
 }

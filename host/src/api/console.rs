@@ -42,6 +42,13 @@ impl Host for ApiHost {
         self.perform_unit(Action::Sleep(seconds))
     }
 
+    /// Counted like a refusal of the host's; a limit this call passes still ends the run.
+    fn refused_arguments(&mut self, function: String, message: String) -> wasmtime::Result<()> {
+        let function = crate::action::robot_function(&function);
+        let message = crate::bounded::cut_to(&message, super::admission::MAX_NAME_BYTES);
+        self.perform_unit(Action::MalformedCall { function, message }).map(|_refused| ())
+    }
+
     /// A skill's own lines mean nothing in the program's report: its calls keep the
     /// line of the program's call into it.
     fn source_line(&mut self, line: u32) -> wasmtime::Result<()> {

@@ -353,6 +353,7 @@ impl Cell {
             Action::TakeOff => self.take_off(),
             Action::Land => self.land(),
             Action::WaitForSignal => self.wait_for_signal(),
+            Action::MalformedCall { message, .. } => Err(ActionError::invalid_argument(message.clone())),
             Action::Sleep(seconds) => {
                 let longest = crate::action::MAX_WAIT_S;
                 if !(0.0..=longest).contains(seconds) {

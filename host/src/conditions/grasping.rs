@@ -61,5 +61,6 @@ fn moves_nothing(action: &Action) -> bool {
             | Action::GetPickPosition { .. }
             | Action::GetPlacePosition { .. }
             | Action::Sleep(_)
+            | Action::MalformedCall { .. }
     )
 }
