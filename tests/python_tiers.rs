@@ -166,3 +166,37 @@ for pose in ['brick_1', [1.0, 2.0, 3.0, 0.0, 0.0], [float('nan')] * 6]:
         assert!(crate::common::unmet(&report).contains(&"no-refusals".to_owned()), "{python:?}: {report:#}");
     }
 }
+
+#[test]
+fn a_namedtuple_pose_and_a_set_of_numbers_get_the_same_answer_from_both_interpreters() {
+    // A namedtuple is a tuple in both; a set is no pose in either (its order is not the
+    // program's).
+    let source = "\
+from collections import namedtuple
+Pose = namedtuple('Pose', 'x y z yaw pitch roll')
+check_gripper()
+move_to(Pose(*get_pick_position('brick_1')))
+try:
+    move_to({1.0, 2.0, 3.0, 4.0, 5.0, 6.0})
+except ValueError:
+    print('a set is refused')
+";
+    let outcomes: Vec<Value> = INTERPRETERS
+        .into_iter()
+        .map(|python| {
+            let report = report_in(python, source);
+            let trace: Vec<Value> = report["trace"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|entry| serde_json::json!([entry["action"], entry["outcome"]]))
+                .collect();
+            serde_json::json!({"output": report["output"], "trace": trace})
+        })
+        .collect();
+    assert_eq!(outcomes[0], outcomes[1], "Monty and CPython differ");
+    let trace = outcomes[0]["trace"].as_array().unwrap();
+    assert_eq!(trace[2], serde_json::json!(["move_to", "ok"]), "{outcomes:#?}");
+    assert_eq!(trace[3], serde_json::json!(["move_to", "refused"]), "{outcomes:#?}");
+    assert_eq!(outcomes[0]["output"], "a set is refused\n");
+}

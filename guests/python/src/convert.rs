@@ -1,5 +1,5 @@
 //! Python values to WIT types and back. Poses are lists `[X, Y, Z, Yaw, Pitch, Roll]`
-//! (tuples accepted), positions `[X, Y, Z]`.
+//! (tuples and namedtuples accepted), positions `[X, Y, Z]`.
 
 use monty_types::{MontyObject, ObjectRef};
 
@@ -8,9 +8,11 @@ use crate::mortar::robot::types::{Pose, Position};
 /// Why a Python value could not become the WIT value a function expects.
 pub type ConvertError = String;
 
-/// The items of a list or tuple; `None` for any other value (sets and namedtuples too).
+/// The items of a list or tuple, a namedtuple included (a tuple, as CPython's
+/// `isinstance(value, tuple)` takes it, so that both interpreters accept the same
+/// values); `None` for any other value (sets too: their order is not the program's).
 pub fn sequence<'a>(value: ObjectRef<'a>) -> Option<Vec<ObjectRef<'a>>> {
-    if matches!(value.type_name(), "list" | "tuple") { value.items() } else { None }
+    if matches!(value.type_name(), "list" | "tuple" | "namedtuple") { value.items() } else { None }
 }
 
 /// An int or float as `f64`; `None` for anything else (bool included, as before).

@@ -146,11 +146,17 @@ pub fn recorded() -> Support {
     serde_json::from_str(RECORDED).unwrap_or_default()
 }
 
+/// Where Python leaves an order unspecified, the two interpreters differ: what a program
+/// must not rely on, said in the prompts and the README alike.
+pub const UNORDERED: &str = "Iterating a set (or a frozenset) gives an order Monty and CPython do not share: \
+                             sort it, or keep a list, where the order matters.";
+
 /// The paragraph of the system prompt that says which Python is accepted.
 pub fn prompt_text(choice: PythonChoice) -> String {
     let support = recorded();
     let denied = "Files, the environment, the network and processes are not available (PermissionError); \
                   `time` and `datetime` read the simulated clock and `time.sleep` returns at once.";
+    let denied = format!("{denied} {UNORDERED}");
     match choice {
         PythonChoice::Monty => {
             let monty = &support.monty;
@@ -195,5 +201,6 @@ pub fn readme_section() -> String {
         support.cpython.python_version,
         lacks(&support.cpython.lacks_modules)
     ));
+    text.push_str(&format!("\n{UNORDERED}\n"));
     text
 }
