@@ -22,16 +22,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// following a symlink and must be a regular file (a symlink planted among files to be
 /// copied cannot bring in what it points to); a symlink at `to` is replaced.
 pub fn copy(from: &Path, to: &Path) -> std::io::Result<()> {
-    use std::io::Read;
-    use std::os::unix::fs::OpenOptionsExt;
-    let flags = (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32;
-    let mut file = std::fs::OpenOptions::new().read(true).custom_flags(flags).open(from)?;
-    if !file.metadata()?.is_file() {
-        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"));
-    }
-    let mut bytes = Vec::new();
-    file.read_to_end(&mut bytes)?;
-    write(to, &bytes)
+    write(to, &crate::load::own_file_bytes(from, crate::load::MAX_OWN_FILE_BYTES)?)
 }
 
 #[cfg(test)]

@@ -223,7 +223,7 @@ pub(crate) fn load_skills(sandbox: &Sandbox, paths: &[PathBuf]) -> Result<Vec<Sk
         .iter()
         .map(|path| {
             let name = SkillComponent::name_for(path)?;
-            let wasm = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+            let wasm = crate::load::bytes_file(path, crate::load::MAX_COMPONENT_BYTES).map_err(|e| e.to_string())?;
             sandbox.load_skill(&name, &wasm).map_err(|e| format!("{}: {e}", path.display()))
         })
         .collect()

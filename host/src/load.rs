@@ -28,11 +28,18 @@ pub enum LoadError {
     Invalid { path: PathBuf, field: String, problem: String },
 }
 
+/// The most bytes mortar reads back of a file it wrote itself (a report, a transcript,
+/// a cached component): far above any it writes, and a bound on a planted endless one.
+pub const MAX_OWN_FILE_BYTES: u64 = 512 << 20;
+
 /// Reads at most `limit` bytes of a file, naming the file on failure. Only `limit + 1`
-/// bytes are ever read, whatever the file is (a device, a pipe, a growing file).
+/// bytes are ever read, whatever the file is (a device, a pipe, a growing file), and
+/// the open does not wait (a FIFO with no writer reads as empty).
 pub fn bytes_file(path: &Path, limit: u64) -> Result<Vec<u8>, LoadError> {
+    use std::os::unix::fs::OpenOptionsExt;
     let read_error = |source| LoadError::Read { path: path.to_path_buf(), source };
-    let file = std::fs::File::open(path).map_err(read_error)?;
+    let nonblocking = rustix::fs::OFlags::NONBLOCK.bits() as i32;
+    let file = std::fs::OpenOptions::new().read(true).custom_flags(nonblocking).open(path).map_err(read_error)?;
     let mut bytes = Vec::new();
     file.take(limit + 1).read_to_end(&mut bytes).map_err(read_error)?;
     if bytes.len() as u64 > limit {
@@ -60,6 +67,30 @@ pub fn toml_file<T: DeserializeOwned>(path: &Path) -> Result<T, LoadError> {
         path: path.to_path_buf(),
         message: error.to_string().trim_end().to_owned(),
     })
+}
+
+/// A file mortar wrote itself, read back: opened without following a symlink and
+/// without waiting, it must be a regular file, and at most `limit` bytes of it are read.
+/// What someone else planted in its place (a link, a FIFO, a device) is an error.
+pub fn own_file_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::os::unix::fs::OpenOptionsExt;
+    let flags = (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32;
+    let file = std::fs::OpenOptions::new().read(true).custom_flags(flags).open(path)?;
+    if !file.metadata()?.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"));
+    }
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("larger than {limit} bytes")));
+    }
+    Ok(bytes)
+}
+
+/// [`own_file_bytes`] as UTF-8 text, at most [`MAX_OWN_FILE_BYTES`].
+pub fn own_text_file(path: &Path) -> std::io::Result<String> {
+    String::from_utf8(own_file_bytes(path, MAX_OWN_FILE_BYTES)?)
+        .map_err(|error| std::io::Error::new(std::io::ErrorKind::InvalidData, error.utf8_error()))
 }
 
 /// Reads and deserializes a TOML file that another input file names (a task's robot
@@ -139,5 +170,23 @@ mod tests {
         let (field, problem) = check_extension("robot", "/etc/passwd", "toml").expect_err("refused");
         assert_eq!((field.as_str(), problem.as_str()), ("robot", "must name a .toml file, got \"/etc/passwd\""));
         assert!(check_extension("urdf", "/tmp/secret.env", "urdf").is_err());
+    }
+
+    #[test]
+    fn a_fifo_reads_as_empty_at_once_and_a_planted_file_is_not_taken_for_one_of_ours() {
+        let dir = std::env::temp_dir().join(format!("mortar-load-fifo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a scratch folder");
+        let fifo = dir.join("skill.wasm");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo").success());
+        assert_eq!(bytes_file(&fifo, 1 << 20).expect("no writer: empty"), b"");
+        assert!(own_file_bytes(&fifo, 1 << 20).is_err(), "a FIFO is not a file mortar wrote");
+        let link = dir.join("entry.cwasm");
+        std::os::unix::fs::symlink("/dev/zero", &link).expect("symlink");
+        assert!(own_file_bytes(&link, 1 << 20).is_err(), "a symlink is not followed");
+        let real = dir.join("report.json");
+        std::fs::write(&real, "{}").expect("written");
+        assert_eq!(own_text_file(&real).expect("read"), "{}");
+        assert!(own_file_bytes(&real, 1).is_err(), "past its limit");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

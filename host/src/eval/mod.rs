@@ -328,7 +328,7 @@ fn read_cell(out_dir: &Path, dir: &Path, cell: Cell, llm_error: Option<String>) 
     let mut rounds: Vec<(u32, Findings, bool)> = Vec::new();
     for round in 0.. {
         let path = dir.join(format!("round-{round}/report.json"));
-        let Ok(text) = std::fs::read_to_string(&path) else { break };
+        let Ok(text) = crate::load::own_text_file(&path) else { break };
         let value: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
         let Ok(findings) = serde_json::from_value::<Findings>(value.clone()) else { break };
         let met = findings.met;

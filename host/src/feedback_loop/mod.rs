@@ -336,9 +336,9 @@ impl<'a> FeedbackLoop<'a> {
             return Ok(LoopState { next_round: 0, last: None, finished: None });
         };
         let dir = self.round_dir(round);
-        let code = std::fs::read_to_string(dir.join(self.program_file())).unwrap_or_default();
+        let code = crate::load::own_text_file(&dir.join(self.program_file())).unwrap_or_default();
         let report_path = dir.join("report.json");
-        let text = std::fs::read_to_string(&report_path).map_err(|source| self.io(&report_path, source))?;
+        let text = crate::load::own_text_file(&report_path).map_err(|source| self.io(&report_path, source))?;
         let findings: Findings =
             serde_json::from_str(&text).map_err(|e| LoopError::Resume(format!("{}: {e}", report_path.display())))?;
         Ok(LoopState { next_round: round + 1, last: Some((code, findings)), finished: None })

@@ -115,7 +115,7 @@ impl Transcript {
 
     /// Every event so far; a last line cut off by a crash is dropped.
     pub fn read(&self) -> Result<Vec<Event>, TranscriptError> {
-        let text = std::fs::read_to_string(&self.path)
+        let text = crate::load::own_text_file(&self.path)
             .map_err(|source| TranscriptError::Io { path: self.path.clone(), source })?;
         let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
         let mut events = Vec::with_capacity(lines.len());

@@ -155,7 +155,8 @@ impl RustBuilder {
         let key = content_key(source);
         let cached = self.dir.join("components").join(format!("{key}.wasm"));
         let mut rejected_cache = false;
-        if let (Some(sealer), Ok(sealed)) = (&self.sealer, std::fs::read(&cached)) {
+        let sealed = crate::load::own_file_bytes(&cached, crate::load::MAX_OWN_FILE_BYTES);
+        if let (Some(sealer), Ok(sealed)) = (&self.sealer, sealed) {
             match sealer.open(SEAL_PURPOSE, &key, &sealed) {
                 Some(wasm) => return Ok(Built { wasm: wasm.to_vec(), compiled: false, rejected_cache: false }),
                 None => rejected_cache = true,
@@ -169,7 +170,7 @@ impl RustBuilder {
         std::fs::create_dir_all(&self.target_dir).map_err(|e| setup("cannot create", &self.target_dir, e))?;
         // One build at a time per target directory: the artifact's path is shared.
         let lock_path = self.target_dir.join("mortar-build.lock");
-        let lock = std::fs::File::create(&lock_path).map_err(|e| setup("cannot create", &lock_path, e))?;
+        let lock = open_lock(&lock_path).map_err(|e| setup("cannot create", &lock_path, e))?;
         lock.lock().map_err(|e| setup("cannot lock", &lock_path, e))?;
 
         let crate_dir = self.dir.join("program");
@@ -287,11 +288,23 @@ fn write_template(dir: &Path, source: &str) -> std::io::Result<()> {
         if let Some(parent) = target.parent() {
             std::fs::create_dir_all(parent)?;
         }
-        if path == PROGRAM_FILE || std::fs::read_to_string(&target).ok().as_deref() != Some(text) {
-            std::fs::write(&target, text)?;
+        let unchanged = || {
+            crate::load::own_file_bytes(&target, crate::load::MAX_OWN_FILE_BYTES).ok().as_deref()
+                == Some(text.as_bytes())
+        };
+        if path == PROGRAM_FILE || !unchanged() {
+            // A symlink planted in the build folder is replaced, not written through.
+            atomic_write::write(&target, text.as_bytes())?;
         }
     }
     Ok(())
+}
+
+/// The build folder's lock file, opened without following a symlink planted at its name.
+fn open_lock(path: &Path) -> std::io::Result<std::fs::File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    let no_follow = rustix::fs::OFlags::NOFOLLOW.bits() as i32;
+    std::fs::OpenOptions::new().read(true).write(true).create(true).truncate(false).custom_flags(no_follow).open(path)
 }
 
 /// Which of the jail's limits stopped the compiler, if one did (rustc aborts when an

@@ -59,6 +59,8 @@ impl ComponentCache {
         let Some(dir) = directory else {
             return Self { disk: None, refused: None, loaded: Mutex::new(HashMap::new()) };
         };
+        // Absolute, so that the Rust builds in it (run from other folders) find it too.
+        let dir = std::path::absolute(&dir).unwrap_or(dir);
         match sealed::check_folder(&dir).and_then(|()| Sealer::for_user()) {
             Ok(sealer) => {
                 Self { disk: Some(DiskCache { dir, sealer }), refused: None, loaded: Mutex::new(HashMap::new()) }
@@ -149,7 +151,8 @@ fn cache_key(engine: &Engine, wasm: &[u8]) -> String {
 
 #[allow(unsafe_code)]
 fn read_precompiled(engine: &Engine, sealer: &Sealer, key: &str, file: &Path) -> Read {
-    let Ok(bytes) = std::fs::read(file) else {
+    // A link, a FIFO or an endless file planted here is missing, and compiled anew.
+    let Ok(bytes) = crate::load::own_file_bytes(file, crate::load::MAX_OWN_FILE_BYTES) else {
         return Read::Missing;
     };
     let Some(payload) = sealer.open(PURPOSE, key, &bytes) else {
