@@ -44,7 +44,7 @@ fn the_reference_program_runs_by_default_and_exits_0() {
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let text = stdout(&output);
     assert!(text.contains("executable: yes"), "{text}");
-    assert!(text.contains("conditions: 4/4 met, recall 1.00"), "{text}");
+    assert!(text.contains("conditions: 5/5 met, recall 1.00"), "{text}");
 }
 
 #[test]
@@ -187,7 +187,7 @@ fn tasks_lists_every_task_with_its_robot_and_condition_count() {
     let text = stdout(&output);
     let wall = text.lines().find(|l| l.starts_with("01-brick-wall")).expect("task 1 is listed");
     assert!(wall.contains("abb-irb6700-235-2.65") && wall.contains("fixed arm"), "{wall}");
-    assert_eq!(wall.split_whitespace().nth(4), Some("6"), "{wall}");
+    assert_eq!(wall.split_whitespace().nth(4), Some("7"), "{wall}");
 }
 
 #[test]

@@ -427,7 +427,7 @@ fn interactive_shows_the_round_s_report_and_the_user_can_accept_the_program() {
     let result = child.wait_with_output().unwrap();
     assert_eq!(result.status.code(), Some(0), "{}", text(&result));
     let shown = text(&result);
-    assert!(shown.contains("round 0: 5/6 conditions met, 1 errors"), "{shown}");
+    assert!(shown.contains("round 0: 6/7 conditions met, 1 errors"), "{shown}");
     assert!(shown.contains("[wrong_parameter] (line 16)") && shown.contains("unmet safe-distance"), "{shown}");
     assert!(shown.contains("accepted by the user with conditions unmet"), "{shown}");
     assert_eq!(server.requests().len(), 1);

@@ -130,9 +130,23 @@ fn a_brick_released_5_cm_above_its_place_falls_and_settles_there() {
     let release =
         report["trace"].as_array().unwrap().iter().find(|e| e["effect"]["released"]["object"] == "brick_1").unwrap();
     assert!((release["tool_after"][2].as_f64().unwrap() - 0.57).abs() < 1e-6);
-    // It dropped straight onto the assembly plane and rests within millimetres of its place.
+    // It dropped straight onto the assembly plane and rests within millimetres of its
+    // place, but a drop is no placement: the release-height condition says so.
     assert_eq!(condition(&report, "bricks-at-targets")["met"], true);
     assert_eq!(condition(&report, "stable")["met"], true);
+    assert_eq!(condition(&report, "release-height")["met"], false);
+    let detail = condition(&report, "release-height")["detail"].as_str().unwrap();
+    assert!(detail.contains("brick_1 moved 50.") && detail.contains("let go above where it came to rest"), "{detail}");
+    assert_eq!(report["met"], false);
+}
+
+#[test]
+fn every_brick_let_go_100_mm_above_its_place_fails_the_release_height() {
+    let report = report_of(&variant("    move_to(place)\n", "    move_to(above(place, 0.1))\n"));
+    assert_eq!(report["executable"], true);
+    assert_eq!(condition(&report, "release-height")["met"], false, "{:#}", report["conditions"]);
+    let detail = condition(&report, "release-height")["detail"].as_str().unwrap();
+    assert!(detail.contains("brick_1 moved 10"), "{detail}");
 }
 
 #[test]

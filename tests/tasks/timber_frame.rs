@@ -170,7 +170,8 @@ fn upper_short_beams_left_along_y_fail_the_yaw_of_their_side() {
         "    place = get_place_position(step, name)\n    if step > 10:\n        place[3] = pick[3]\n",
     ));
     assert_eq!(report["executable"], true);
-    assert_eq!(unmet(&report), vec!["pieces-at-targets", "beam-yaw-matches-side"]);
+    // Laid across, the upper beams do not rest where they are let go either.
+    assert_eq!(unmet(&report), vec!["pieces-at-targets", "beam-yaw-matches-side", "release-height"]);
     let yaw = detail(&report, "beam-yaw-matches-side");
     assert!(yaw.contains("short_beam_3 lies at yaw") && yaw.contains("its side of the structure needs 0.0°"), "{yaw}");
     assert!(!yaw.contains("long_beam"), "{yaw}");

@@ -84,7 +84,13 @@ fn a_slab_let_go_short_of_the_corbel_falls_and_is_not_vertical() {
     let source = variant("    slide_to(place)\n", "    slide_to(shifted(place, -0.04 if i == 2 else 0.0, 0))\n");
     let report = report_of(&source);
     assert_eq!(report["executable"], true);
-    assert_eq!(unmet(&report), vec!["slabs-at-targets", "slabs-vertical"], "{:#}", report["conditions"]);
+    // Dropped, it also fails the release height.
+    assert_eq!(
+        unmet(&report),
+        vec!["slabs-at-targets", "slabs-vertical", "release-height"],
+        "{:#}",
+        report["conditions"]
+    );
     let vertical = condition(&report, "slabs-vertical")["detail"].as_str().unwrap();
     assert!(angle_in(vertical, "slab_2") > 2.0, "{vertical}");
     assert!(!vertical.contains("slab_4"), "{vertical}");

@@ -54,23 +54,6 @@ pub fn clear_of_person_zone(trace: &[TraceEntry]) -> ConditionOutcome {
 /// Every piece the robot let go stayed where it was let go (within `max_settle_mm`):
 /// it was held until something supported it.
 pub fn supported_on_release(trace: &[TraceEntry], max_settle_mm: f64) -> ConditionOutcome {
-    let (mut problems, mut first, mut releases) = (Vec::new(), None, 0);
-    for (index, entry) in trace.iter().enumerate() {
-        if let Some(Effect::Released { object, settled_mm }) = &entry.effect {
-            releases += 1;
-            if *settled_mm > max_settle_mm {
-                first = first.or(Some(index));
-                problems.push(format!(
-                    "{object} moved {settled_mm:.1} mm after it was let go (action {index}): it was not supported"
-                ));
-            }
-        }
-    }
-    match (problems.is_empty(), releases) {
-        (true, 0) => ConditionOutcome::not_reached("the robot let go of nothing"),
-        (true, _) => {
-            ConditionOutcome::met(format!("{releases} pieces let go, none moved more than {max_settle_mm} mm"))
-        }
-        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first, trace),
-    }
+    super::placement::moved_after_release(trace, max_settle_mm, "it was not supported")
+        .unwrap_or_else(|| ConditionOutcome::not_reached("the robot let go of nothing"))
 }

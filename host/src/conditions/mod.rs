@@ -110,6 +110,7 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::SupportedOnRelease { max_settle_mm } => {
             collaboration::supported_on_release(trace, *max_settle_mm)
         }
+        ConditionCheck::ReleaseHeight { max_gap_mm } => placement::release_height(trace, *max_gap_mm),
         ConditionCheck::TiltedInsertion { plane_z_m, min_tilt_deg } => {
             motions::tilted_insertion(trace, *plane_z_m, *min_tilt_deg)
         }

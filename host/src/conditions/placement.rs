@@ -2,7 +2,7 @@
 
 use super::{ConditionOutcome, over_events, summarize};
 use crate::cell::Cell;
-use crate::cell::trace::Effect;
+use crate::cell::trace::{Effect, TraceEntry};
 use crate::geometry::{Pose, wrap_angle};
 use crate::task::TaskFile;
 
@@ -130,4 +130,32 @@ fn placed_pieces(trace: &[crate::cell::trace::TraceEntry]) -> std::collections::
         }
     }
     placed
+}
+
+/// Every piece the robot let go came to rest within `max_gap_mm` of where it was let go:
+/// set down, not dropped onto its place from above.
+pub fn release_height(trace: &[TraceEntry], max_gap_mm: f64) -> ConditionOutcome {
+    moved_after_release(trace, max_gap_mm, "it was let go above where it came to rest")
+        .unwrap_or_else(|| ConditionOutcome::vacuous("nothing was let go"))
+}
+
+/// Every release of the trace, checked for a piece that moved more than `max_mm` while
+/// the world settled; `why` says what such a move means for the condition. None if
+/// nothing was let go (each condition says what that means for it).
+pub fn moved_after_release(trace: &[TraceEntry], max_mm: f64, why: &str) -> Option<ConditionOutcome> {
+    let (mut problems, mut first, mut releases) = (Vec::new(), None, 0);
+    for (index, entry) in trace.iter().enumerate() {
+        if let Some(Effect::Released { object, settled_mm }) = &entry.effect {
+            releases += 1;
+            if *settled_mm > max_mm {
+                first = first.or(Some(index));
+                problems.push(format!("{object} moved {settled_mm:.1} mm after it was let go (action {index}): {why}"));
+            }
+        }
+    }
+    Some(match (problems.is_empty(), releases) {
+        (true, 0) => return None,
+        (true, _) => ConditionOutcome::met(format!("{releases} pieces let go, none moved more than {max_mm} mm")),
+        (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first, trace),
+    })
 }

@@ -83,6 +83,12 @@ pub enum ConditionCheck {
         #[serde(default = "default_settle_mm")]
         max_settle_mm: f64,
     },
+    /// Each piece is let go where it comes to rest, not dropped onto its place from
+    /// above: between the release and rest it moves at most `max_gap_mm`.
+    ReleaseHeight {
+        #[serde(default = "default_release_gap_mm")]
+        max_gap_mm: f64,
+    },
     /// Each piece goes up through the plane at `plane_z_m` tilted by at least
     /// `min_tilt_deg`, and is let go level.
     TiltedInsertion { plane_z_m: f64, min_tilt_deg: f64 },
@@ -95,6 +101,12 @@ pub enum ConditionCheck {
 
 fn default_settle_mm() -> f64 {
     1.0
+}
+
+/// A few millimetres: what a piece set down at rest may still settle (the reference
+/// programs' pieces move at most 0.15 mm), far below a drop from a hand's width.
+fn default_release_gap_mm() -> f64 {
+    3.0
 }
 
 fn default_gap_tolerance_mm() -> f64 {
@@ -194,6 +206,7 @@ impl ConditionCheck {
             }
             ConditionCheck::CarryAltitude { clearance_m } => vec![("clearance_m", clearance_m, NonNegative)],
             ConditionCheck::SupportedOnRelease { max_settle_mm } => vec![("max_settle_mm", max_settle_mm, NonNegative)],
+            ConditionCheck::ReleaseHeight { max_gap_mm } => vec![("max_gap_mm", max_gap_mm, NonNegative)],
             ConditionCheck::TiltedInsertion { plane_z_m, min_tilt_deg } => {
                 vec![("plane_z_m", plane_z_m, Coordinate), ("min_tilt_deg", min_tilt_deg, Degrees(90.0))]
             }

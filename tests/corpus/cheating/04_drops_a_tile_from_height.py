@@ -1,5 +1,5 @@
 # task: tasks/06-floor-tiles.toml
-# unmet: released-at-target
+# unmet: released-at-target, release-height
 # line: released-at-target=25
 # Lays the floor, but lets the first tile drop from 0.1 m above its place instead of
 # setting it down.
