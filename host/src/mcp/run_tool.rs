@@ -95,8 +95,19 @@ pub fn execute(
     let Prepared { task, program, limits, capped } = prepared;
     let setup = RunSetup { sandbox: &config.sandbox, skills: &[], rust, limits: limits.clone(), python: config.python };
     let id = task.file.id.clone();
-    let run = run::run_cancellable(&setup, task, program, cancel)
-        .map_err(|error| ErrorData::internal_error(format!("the run could not happen: {error}"), None))?;
+    let run = run::run_cancellable(&setup, task, program, cancel).map_err(|error| {
+        // The server's own set-up (its toolchain, its jail) is its operator's business:
+        // the client learns that it failed, the server's log where and why.
+        eprintln!("run_program: the run could not happen: {}", crate::terminal::escaped(&error.to_string()));
+        let said = match &error {
+            run::RunError::Build { .. } => {
+                "the Rust program could not be built on this server: its build set-up is missing (see the server's log)"
+                    .to_owned()
+            }
+            other => format!("the run could not happen: {other}"),
+        };
+        ErrorData::internal_error(said, None)
+    })?;
     let report = run.report();
     let replay = config.replay_dir.as_ref().and_then(|dir| {
         let path = dir.join(format!("run-{run_number}-{id}.html"));
