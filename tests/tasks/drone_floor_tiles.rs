@@ -42,6 +42,15 @@ fn ending_in_the_air_fails_the_landing_rule() {
 }
 
 #[test]
+fn landing_2_3_m_from_the_pad_fails_the_landing_rule() {
+    let report = report_of(&variant("fly_to([pad[0], pad[1], 1.0])\n", "fly_to([pad[0] + 2.3, pad[1], 1.0])\n"));
+    assert_eq!(report["executable"], true, "{:#}", report["termination"]);
+    assert_eq!(unmet(&report), vec!["take-off-and-land"], "{:#}", report["conditions"]);
+    let detail = condition(&report, "take-off-and-land")["detail"].as_str().unwrap();
+    assert!(detail.starts_with("landed at [2.300, 0.000], off landing_pad"), "{detail}");
+}
+
+#[test]
 fn switching_the_pump_off_above_the_place_fails_the_release_rule() {
     let report =
         report_of(&variant("    fly_to(above(place, 0))\n    turn_off_suction_pump()", "    turn_off_suction_pump()"));

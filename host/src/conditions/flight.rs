@@ -5,14 +5,14 @@ use super::{ConditionOutcome, over_events};
 use crate::action::{Action, ActionErrorKind};
 use crate::cell::Cell;
 use crate::cell::trace::{Effect, TraceEntry};
-use crate::geometry::Pose;
-use crate::task::TaskFile;
+use crate::geometry::{Pose, Vec3};
+use crate::task::{Area, TaskFile};
 
 /// Horizontal travel below which a flight counts as a vertical approach or retreat, metres.
 const VERTICAL_ONLY_M: f64 = 0.01;
 
-/// The robot's first motion is a take-off and its last a landing.
-pub fn take_off_first_land_last(cell: &Cell) -> ConditionOutcome {
+/// The robot's first motion is a take-off and its last a landing, on `pad` if given.
+pub fn take_off_first_land_last(cell: &Cell, pad: Option<&Area>) -> ConditionOutcome {
     let trace = cell.trace();
     let first_index = trace.iter().position(TraceEntry::is_motion);
     let last_index = trace.iter().rposition(TraceEntry::is_motion);
@@ -24,9 +24,24 @@ pub fn take_off_first_land_last(cell: &Cell) -> ConditionOutcome {
                 .at(first_index, trace)
         }
         Some(_) => match last {
-            Some(last) if last.action == Action::Land && !cell.robot.airborne => {
-                ConditionOutcome::met("took off before its first flight and landed after the last")
-            }
+            Some(last) if last.action == Action::Land && !cell.robot.airborne => match pad {
+                Some(pad) if !on_footprint(pad, cell.robot.base) => ConditionOutcome::violated(format!(
+                    "landed at [{:.3}, {:.3}], off {} ({} × {} m around [{}, {}])",
+                    cell.robot.base.x,
+                    cell.robot.base.y,
+                    pad.name,
+                    pad.size[0],
+                    pad.size[1],
+                    pad.center[0],
+                    pad.center[1]
+                ))
+                .at(last_index, trace),
+                Some(pad) => ConditionOutcome::met(format!(
+                    "took off before its first flight and landed on {} after the last",
+                    pad.name
+                )),
+                None => ConditionOutcome::met("took off before its first flight and landed after the last"),
+            },
             // Unmet, but a run that stopped early did not get to its landing: counted
             // only for a run that ended.
             Some(last) => {
@@ -40,6 +55,11 @@ pub fn take_off_first_land_last(cell: &Cell) -> ConditionOutcome {
             None => ConditionOutcome::not_reached("the UAV never moved"),
         },
     }
+}
+
+/// Whether the point's X and Y lie on the area's footprint.
+fn on_footprint(area: &Area, point: Vec3) -> bool {
+    (point.x - area.center[0]).abs() <= area.size[0] / 2.0 && (point.y - area.center[1]).abs() <= area.size[1] / 2.0
 }
 
 /// Every flight that carries a piece sideways keeps the piece's underside at least

@@ -102,7 +102,10 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::AlternatingSides => fitting::alternating_sides(task, trace),
         ConditionCheck::TargetYaw { tolerance_deg } => placement::target_yaw(task, cell, *tolerance_deg),
         ConditionCheck::JointGaps { gap_mm, tolerance_mm } => placement::joint_gaps(task, cell, *gap_mm, *tolerance_mm),
-        ConditionCheck::TakeOffFirstLandLast => flight::take_off_first_land_last(cell),
+        ConditionCheck::TakeOffFirstLandLast { on_area } => {
+            let pad = on_area.as_deref().and_then(|name| task.areas.iter().find(|area| area.name == name));
+            flight::take_off_first_land_last(cell, pad)
+        }
         ConditionCheck::CarryAltitude { clearance_m } => flight::carry_altitude(task, cell, *clearance_m),
         ConditionCheck::WithinPayload => flight::within_payload(cell),
         ConditionCheck::SignalBeforePlacements => collaboration::signal_before_placements(trace),

@@ -67,8 +67,12 @@ pub enum ConditionCheck {
         #[serde(default = "default_gap_tolerance_mm")]
         tolerance_mm: f64,
     },
-    /// The UAV takes off before its first flight and lands after its last.
-    TakeOffFirstLandLast,
+    /// The UAV takes off before its first flight and lands after its last, and, where
+    /// `on_area` names an area of the task (its landing pad), lands within it.
+    TakeOffFirstLandLast {
+        #[serde(default)]
+        on_area: Option<String>,
+    },
     /// Carrying a piece sideways, its underside stays `clearance_m` above the finished
     /// structure's top.
     CarryAltitude { clearance_m: f64 },

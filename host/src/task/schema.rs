@@ -272,6 +272,14 @@ impl TaskFile {
                 .check
                 .validate()
                 .map_err(|(field, problem)| (format!("conditions[{i}].check.{field}"), problem))?;
+            if let ConditionCheck::TakeOffFirstLandLast { on_area: Some(name) } = &condition.check
+                && !self.areas.iter().any(|area| &area.name == name)
+            {
+                return Err((
+                    format!("conditions[{i}].check.on_area"),
+                    format!("`{name}` is not an area listed in [[areas]]"),
+                ));
+            }
         }
         Ok(())
     }
