@@ -40,6 +40,18 @@ fn drawing_out_too_far_fails_the_condition() {
 }
 
 #[test]
+fn drawing_out_into_the_cavity_towards_the_other_leaf_fails_the_condition() {
+    // The right distance, the wrong way: towards the other leaf.
+    let report = report_of(&variant(
+        "    away = -DRAW_OUT if i % 2 == 1 else DRAW_OUT\n",
+        "    away = DRAW_OUT if i % 2 == 1 else -DRAW_OUT\n",
+    ));
+    assert_eq!(condition(&report, "drawing-out")["met"], false, "{:#}", report["conditions"]);
+    let detail = condition(&report, "drawing-out")["detail"].as_str().unwrap();
+    assert!(detail.contains("drawn out towards the other leaf, into the cavity"), "{detail}");
+}
+
+#[test]
 fn building_one_side_before_the_other_fails_the_alternation() {
     let source = variant("for i in range(1, 9):", "for i in [1, 3, 5, 7, 2, 4, 6, 8]:");
     let report = report_of(&source);

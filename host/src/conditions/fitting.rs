@@ -10,7 +10,7 @@ const SAME_POINT_M: f64 = 0.002;
 
 /// Before each release: a motion to the place, a horizontal motion of `min_m`..`max_m`
 /// away from it, and a motion back to it.
-pub fn drawing_out(trace: &[TraceEntry], min_m: f64, max_m: f64) -> ConditionOutcome {
+pub fn drawing_out(task: &TaskFile, trace: &[TraceEntry], min_m: f64, max_m: f64) -> ConditionOutcome {
     let mut problems = Vec::new();
     let mut first = None;
     let mut fits = 0;
@@ -35,6 +35,14 @@ pub fn drawing_out(trace: &[TraceEntry], min_m: f64, max_m: f64) -> ConditionOut
             problems.push(format!(
                 "{object} (action {index}) was not drawn out {min_m}–{max_m} m and pushed back in at its place before release (the moves before it went {horizontal:.3} m sideways)"
             ));
+        } else if let Some(other) = other_leaf_centre(task, object)
+            && (out_point.x - at.x) * (at.x - other[0]) + (out_point.y - at.y) * (at.y - other[1]) <= 0.0
+        {
+            // Drawn out towards the other leaf is into the cavity, not out of the wall.
+            first = first.or(Some(index));
+            problems.push(format!(
+                "{object} (action {index}) was drawn out towards the other leaf, into the cavity, not away from it"
+            ));
         }
     }
     over_events(
@@ -45,6 +53,19 @@ pub fn drawing_out(trace: &[TraceEntry], min_m: f64, max_m: f64) -> ConditionOut
         first,
         trace,
     )
+}
+
+/// The X and Y of the middle of the targets on the other side than `object`'s, where
+/// the task gives its targets sides (a vault's two leaves).
+fn other_leaf_centre(task: &TaskFile, object: &str) -> Option<[f64; 2]> {
+    let side = task.targets.iter().find(|t| t.object == object)?.side.as_deref()?;
+    let others: Vec<&[f64; 6]> =
+        task.targets.iter().filter(|t| t.side.as_deref().is_some_and(|s| s != side)).map(|t| &t.pose).collect();
+    if others.is_empty() {
+        return None;
+    }
+    let count = others.len() as f64;
+    Some([others.iter().map(|p| p[0]).sum::<f64>() / count, others.iter().map(|p| p[1]).sum::<f64>() / count])
 }
 
 /// Consecutive releases go to targets of different sides.
