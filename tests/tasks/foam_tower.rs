@@ -34,6 +34,18 @@ fn carrying_bricks_too_low_over_the_tower_fails_the_carry_altitude() {
 }
 
 #[test]
+fn carrying_a_brick_low_in_hops_shorter_than_a_centimetre_fails_the_carry_altitude() {
+    // brick_1 goes from its pick to above its place in 9.5 mm hops with its underside at
+    // 0.55 m: each hop is short, none is above the pick or the place.
+    let hops = "    place = get_place_position(i, name)\n    if i == 1:\n        here = at_altitude(pick, 0.6)\n        fly_to(here)\n        target = at_altitude(place, 0.6)\n        while abs(target[0] - here[0]) + abs(target[1] - here[1]) > 0.01:\n            step = [max(-0.0095, min(0.0095, target[k] - here[k])) for k in range(2)]\n            here = [here[0] + step[0], here[1] + step[1], 0.6]\n            fly_to(here)\n";
+    let report = report_of(&variant("    place = get_place_position(i, name)\n", hops));
+    assert_eq!(report["executable"], true, "{:#}", report["termination"]);
+    assert_eq!(condition(&report, "carry-altitude")["met"], false, "{:#}", report["conditions"]);
+    let detail = condition(&report, "carry-altitude")["detail"].as_str().unwrap();
+    assert!(detail.contains("flew brick_1 across with its underside at 0.55"), "{detail}");
+}
+
+#[test]
 fn opening_the_gripper_at_the_carrying_altitude_fails_the_hover_at_target_rule() {
     let report =
         report_of(&variant("    fly_to(at_altitude(place, place[2]))\n    open_gripper()", "    open_gripper()"));

@@ -8,7 +8,8 @@ use crate::cell::trace::{Effect, TraceEntry};
 use crate::geometry::{Pose, Vec3};
 use crate::task::{Area, TaskFile};
 
-/// Horizontal travel below which a flight counts as a vertical approach or retreat, metres.
+/// How far from the pick or the place, horizontally, a flight still counts as the vertical
+/// climb from the one or descent onto the other, metres.
 const VERTICAL_ONLY_M: f64 = 0.01;
 
 /// The robot's first motion is a take-off and its last a landing, on `pad` if given.
@@ -74,21 +75,35 @@ pub fn carry_altitude(task: &TaskFile, cell: &Cell, clearance_m: f64) -> Conditi
         })
         .fold(f64::NEG_INFINITY, f64::max);
     let floor = structure_top + clearance_m;
-    let mut holding: Option<String> = None;
+    // The piece held, and the tool's X and Y where it was taken and where it is let go:
+    // only straight up from the one and straight down onto the other may be low.
+    let mut holding: Option<(String, [f64; 2], Option<[f64; 2]>)> = None;
     let trace = cell.trace();
     let (mut problems, mut first, mut flights) = (Vec::new(), None, 0);
     for (index, entry) in trace.iter().enumerate() {
         match &entry.effect {
-            Some(Effect::Grasped { object }) => holding = Some(object.clone()),
+            Some(Effect::Grasped { object }) => {
+                let taken = [entry.tool_after.x, entry.tool_after.y];
+                let let_go = trace[index + 1..]
+                    .iter()
+                    .find(|later| matches!(later.effect, Some(Effect::Released { .. })))
+                    .map(|later| [later.tool_after.x, later.tool_after.y]);
+                holding = Some((object.clone(), taken, let_go));
+            }
             Some(Effect::Released { .. }) => holding = None,
             _ => {}
         }
-        let Some(object) = &holding else { continue };
+        let Some((object, taken, let_go)) = &holding else { continue };
         if !(entry.outcome.is_ok() && matches!(entry.action, Action::FlyTo(_))) {
             continue;
         }
         let (from, to) = (entry.tool_before, entry.tool_after);
-        if (to.x - from.x).hypot(to.y - from.y) <= VERTICAL_ONLY_M {
+        // However short each hop, a flight is vertical only above the pick or the place.
+        let above = |point: &[f64; 2]| {
+            (from.x - point[0]).hypot(from.y - point[1]) <= VERTICAL_ONLY_M
+                && (to.x - point[0]).hypot(to.y - point[1]) <= VERTICAL_ONLY_M
+        };
+        if above(taken) || let_go.as_ref().is_some_and(above) {
             continue;
         }
         flights += 1;
