@@ -54,6 +54,16 @@ fn tilt_deg(pose: &crate::geometry::Pose) -> f64 {
     (pose.pitch.cos() * pose.roll.cos()).abs().min(1.0).acos().to_degrees()
 }
 
+/// The tilt where a motion from `from` to `to` crosses the height `plane_z`: the tool's
+/// orientation turns along the motion as its position moves (slerp by the same fraction,
+/// as the planner interpolates), so a tile turned from +30° to −30° crosses level.
+fn tilt_at_crossing(from: &crate::geometry::Pose, to: &crate::geometry::Pose, plane_z: f64) -> f64 {
+    let fraction = ((plane_z - from.z) / (to.z - from.z)).clamp(0.0, 1.0);
+    let rotation = from.rotation().slerp(to.rotation(), fraction);
+    // The angle between the tool's Z axis and the vertical: |R_zz| = |1 − 2(x² + y²)|.
+    (1.0 - 2.0 * (rotation.x * rotation.x + rotation.y * rotation.y)).abs().min(1.0).acos().to_degrees()
+}
+
 /// Every placed piece crossed the plane at `plane_z_m` upwards tilted by at least
 /// `min_tilt_deg`, and was level when let go.
 pub fn tilted_insertion(trace: &[TraceEntry], plane_z_m: f64, min_tilt_deg: f64) -> ConditionOutcome {
@@ -84,7 +94,7 @@ pub fn tilted_insertion(trace: &[TraceEntry], plane_z_m: f64, min_tilt_deg: f64)
             _ => {}
         }
         if entry.is_motion() && entry.tool_before.z < plane_z_m && entry.tool_after.z > plane_z_m {
-            crossings.push(tilt_deg(&entry.tool_before).min(tilt_deg(&entry.tool_after)));
+            crossings.push(tilt_at_crossing(&entry.tool_before, &entry.tool_after, plane_z_m));
         }
     }
     match (problems.is_empty(), placements) {
@@ -123,5 +133,23 @@ pub fn grasp_checked_before_driving(trace: &[TraceEntry]) -> ConditionOutcome {
         (true, 0) => ConditionOutcome::not_reached("the base never drove with a piece"),
         (true, _) => ConditionOutcome::met(format!("{drives} loaded drives, each after a grasp check")),
         (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first, trace),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tilt_at_crossing;
+    use crate::geometry::Pose;
+
+    #[test]
+    fn a_tile_turned_from_one_tilt_to_the_opposite_crosses_the_plane_level() {
+        let (plus, minus) = (30f64.to_radians(), -30f64.to_radians());
+        let from = Pose::from_array([1.4, 0.6, 0.9, 0.0, 0.0, plus]);
+        let to = Pose::from_array([1.4, 0.6, 1.4, 0.0, 0.0, minus]);
+        assert!(tilt_at_crossing(&from, &to, 1.15) < 1e-6, "level at the middle");
+        let kept = Pose::from_array([1.4, 0.6, 1.4, 0.0, 0.0, plus]);
+        assert!((tilt_at_crossing(&from, &kept, 1.15) - 30.0).abs() < 1e-6);
+        // A quarter of the way up, a quarter of the turn: 15° still.
+        assert!((tilt_at_crossing(&from, &to, 1.025) - 15.0).abs() < 1e-6);
     }
 }
