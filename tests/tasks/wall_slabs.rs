@@ -56,6 +56,20 @@ fn pushing_the_slab_onto_the_wall_with_move_to_fails_the_motion_modes_as_a_wrong
 }
 
 #[test]
+fn a_slab_pushed_on_with_move_to_then_a_lift_and_a_slide_of_nothing_fails_the_motion_modes() {
+    // The names are right, the travel is not: the move does the work, the lift and the
+    // slide go nowhere.
+    let report = report_of(&variant(
+        "    lift_to(shifted(place, -IN_FRONT, 0))\n    slide_to(place)\n",
+        "    move_to(shifted(place, -IN_FRONT, 0))\n    move_to(place)\n    lift_to(place)\n    slide_to(place)\n",
+    ));
+    assert_eq!(report["executable"], true, "{:#}", report["termination"]);
+    assert_eq!(condition(&report, "move-lift-slide")["met"], false, "{:#}", report["conditions"]);
+    let detail = condition(&report, "move-lift-slide")["detail"].as_str().unwrap();
+    assert!(detail.contains("its lift (action") && detail.contains("travelled 0.000 m"), "{detail}");
+}
+
+#[test]
 fn a_lift_that_also_moves_towards_the_wall_is_refused_as_a_wrong_parameter() {
     let report = report_of(&variant("    lift_to(shifted(place, -IN_FRONT, 0))", "    lift_to(place)"));
     assert_eq!(report["executable"], false);

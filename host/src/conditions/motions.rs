@@ -18,7 +18,12 @@ pub fn mode_of(action: &Action) -> Option<&'static str> {
     }
 }
 
-/// The motions right before each release are, in order, `modes`.
+/// The least travel of a slide or a lift that counts as one, metres.
+const MIN_MODE_TRAVEL_M: f64 = 0.01;
+
+/// The motions right before each release are, in order, `modes`, each slide and lift
+/// travelling at least [`MIN_MODE_TRAVEL_M`] (they keep the height, or the X and Y, by
+/// their definition: the direction is theirs).
 pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOutcome {
     let (mut problems, mut first, mut placements) = (Vec::new(), None, 0);
     for (index, what, object, _) in handling_events(trace) {
@@ -37,6 +42,19 @@ pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOut
                 "{object} (action {index}) was placed after {}, not {}",
                 used.join(" → "),
                 modes.join(" → ")
+            ));
+        } else if let Some(&short) = before.iter().find(|&&i| {
+            let entry = &trace[i];
+            matches!(entry.action, Action::SlideTo(_) | Action::LiftTo(_))
+                && entry.tool_before.position().distance(&entry.tool_after.position()) < MIN_MODE_TRAVEL_M
+        }) {
+            // A mode by its name only: a slide or a lift that goes nowhere is none.
+            let entry = &trace[short];
+            let travelled = entry.tool_before.position().distance(&entry.tool_after.position());
+            first = first.or(Some(short));
+            problems.push(format!(
+                "{object} (action {index}): its {} (action {short}) travelled {travelled:.3} m, under the {MIN_MODE_TRAVEL_M} m a motion in that mode must make",
+                mode_of(&entry.action).unwrap_or("motion")
             ));
         }
     }
