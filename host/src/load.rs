@@ -69,13 +69,18 @@ pub fn toml_file<T: DeserializeOwned>(path: &Path) -> Result<T, LoadError> {
     })
 }
 
+/// Open flags for a file that someone else may have planted: `O_NOFOLLOW` (a symlink
+/// is refused, ELOOP, not followed) and `O_NONBLOCK` (a FIFO cannot make the open wait).
+pub fn no_follow_no_wait() -> i32 {
+    (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32
+}
+
 /// A file mortar wrote itself, read back: opened without following a symlink and
 /// without waiting, it must be a regular file, and at most `limit` bytes of it are read.
 /// What someone else planted in its place (a link, a FIFO, a device) is an error.
 pub fn own_file_bytes(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     use std::os::unix::fs::OpenOptionsExt;
-    let flags = (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32;
-    let file = std::fs::OpenOptions::new().read(true).custom_flags(flags).open(path)?;
+    let file = std::fs::OpenOptions::new().read(true).custom_flags(no_follow_no_wait()).open(path)?;
     if !file.metadata()?.is_file() {
         return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"));
     }

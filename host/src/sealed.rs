@@ -12,12 +12,6 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
-/// `O_NOFOLLOW`: opening a symlink fails (ELOOP) instead of opening its target; and
-/// `O_NONBLOCK`, so that a FIFO planted at the key's path cannot make the open wait.
-fn no_follow() -> i32 {
-    (rustix::fs::OFlags::NOFOLLOW | rustix::fs::OFlags::NONBLOCK).bits() as i32
-}
-
 /// The first bytes of a sealed file, so that an old or foreign file is told apart at once.
 const MAGIC: &[u8; 8] = b"MORTARS1";
 const MAC_LEN: usize = 32;
@@ -54,7 +48,7 @@ impl Sealer {
     pub fn from_file(path: &Path) -> Result<Self, String> {
         // Opened without following a symlink, then checked on the open descriptor: the
         // file read is the file checked, whatever happens to the path meanwhile.
-        let opened = std::fs::OpenOptions::new().read(true).custom_flags(no_follow()).open(path);
+        let opened = std::fs::OpenOptions::new().read(true).custom_flags(crate::load::no_follow_no_wait()).open(path);
         match opened {
             Ok(mut file) => {
                 let metadata = file.metadata().map_err(|e| format!("{}: {e}", path.display()))?;

@@ -238,9 +238,7 @@ impl RustBuilder {
         }
         Ok(Built { wasm, compiled: true, rejected_cache })
     }
-}
 
-impl RustBuilder {
     /// `text` (the compiler's and linker's output) with the machine's paths put as
     /// placeholders: the build folders, the toolchain and the home folder, so that a
     /// message fed back to an LLM or an MCP client tells nothing of the host.
@@ -300,11 +298,17 @@ fn write_template(dir: &Path, source: &str) -> std::io::Result<()> {
     Ok(())
 }
 
-/// The build folder's lock file, opened without following a symlink planted at its name.
+/// The build folder's lock file, opened without following a symlink planted at its name
+/// (nor waiting on a FIFO there).
 fn open_lock(path: &Path) -> std::io::Result<std::fs::File> {
     use std::os::unix::fs::OpenOptionsExt;
-    let no_follow = rustix::fs::OFlags::NOFOLLOW.bits() as i32;
-    std::fs::OpenOptions::new().read(true).write(true).create(true).truncate(false).custom_flags(no_follow).open(path)
+    std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .custom_flags(crate::load::no_follow_no_wait())
+        .open(path)
 }
 
 /// Which of the jail's limits stopped the compiler, if one did (rustc aborts when an
