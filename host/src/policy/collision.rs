@@ -61,6 +61,8 @@ impl fmt::Display for BodyName<'_> {
 pub struct Body<'a> {
     pub name: BodyName<'a>,
     pub pose: Transform,
+    /// Where the body sits in the robot's chain (see [`Outline::link`]); 0 in the scene.
+    pub link: u8,
     solid: Solid,
     aabb: Aabb,
     /// The floor, in the scene; a part standing on it (the arm's column, the wheeled
@@ -100,15 +102,21 @@ pub struct Outline<'a> {
     pub name: BodyName<'a>,
     pub pose: Transform,
     pub form: Form,
+    /// The body's place in the robot's kinematic chain, counted from the ground: the
+    /// wheeled base or the airframe, then the arm's column, upper arm, forearm and
+    /// wrist, then the effector, then the held piece, each present link one more than
+    /// the one it hangs from. Bodies one link apart are joined, so never tested
+    /// against each other (see self_collision.rs).
+    pub link: u8,
 }
 
 impl<'a> Outline<'a> {
-    fn cuboid(name: BodyName<'a>, pose: Transform, half: Vec3) -> Self {
-        Self { name, pose, form: Form::Cuboid { half } }
+    fn cuboid(name: BodyName<'a>, pose: Transform, half: Vec3, link: u8) -> Self {
+        Self { name, pose, form: Form::Cuboid { half }, link }
     }
 
-    fn capsule(name: &'static str, a: Vec3, b: Vec3, radius: f64) -> Self {
-        Self { name: BodyName::Plain(name), pose: Transform::IDENTITY, form: Form::Capsule { a, b, radius } }
+    fn capsule(name: &'static str, a: Vec3, b: Vec3, radius: f64, link: u8) -> Self {
+        Self { name: BodyName::Plain(name), pose: Transform::IDENTITY, form: Form::Capsule { a, b, radius }, link }
     }
 }
 
@@ -119,7 +127,7 @@ impl<'a> From<Outline<'a>> for Body<'a> {
             Form::Cuboid { half } => Solid::Cuboid(Cuboid::new(half)),
         };
         let grounded = matches!(outline.name, BodyName::Plain(ARM_COLUMN | BASE));
-        Body::new(outline.name, outline.pose, solid, grounded)
+        Body { link: outline.link, ..Body::new(outline.name, outline.pose, solid, grounded) }
     }
 }
 
@@ -131,7 +139,7 @@ impl<'a> Body<'a> {
             Solid::Capsule(capsule) if pose == Transform::IDENTITY => capsule.local_aabb(),
             _ => solid.shape().compute_aabb(&pose),
         };
-        Self { name, pose, solid, aabb, grounded }
+        Self { name, pose, link: 0, solid, aabb, grounded }
     }
 
     /// A box of the scene (the floor if so named).
@@ -143,7 +151,7 @@ impl<'a> Body<'a> {
         self.solid.shape()
     }
 
-    fn touches(&self, other: &Body) -> bool {
+    pub(super) fn touches(&self, other: &Body) -> bool {
         self.aabb.intersects(&other.aabb)
             && intersection_test(&self.pose, self.shape(), &other.pose, other.shape())
                 .is_ok_and(|result| result.intersecting)
@@ -220,6 +228,8 @@ fn place_robot<'a>(
     let shrink = |r: f64| (r - SKIN_M).max(0.001);
     let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
     let base = config.base;
+    // The next link of the chain, from the ground up.
+    let mut link = 0;
     if let Some(platform) = &robot.description.base {
         let [x, y] = platform.footprint_m;
         let deck = platform.height_m;
@@ -227,7 +237,9 @@ fn place_robot<'a>(
             BodyName::Plain(BASE),
             Transform::from_translation(Vec3::new(base.x, base.y, base.z - deck / 2.0)),
             shrunk(Vec3::new(x / 2.0, y / 2.0, deck / 2.0)),
+            link,
         ));
+        link += 1;
     }
     if let Some(flight) = &robot.description.flight {
         let [x, y, z] = flight.body_size_m;
@@ -235,7 +247,9 @@ fn place_robot<'a>(
             BodyName::Plain("airframe"),
             Transform::from_translation(base),
             shrunk(Vec3::new(x, y, z) / 2.0),
+            link,
         ));
+        link += 1;
     }
     let tool = match (robot.frames(config), &robot.description.arm) {
         (Some(frames), Some(arm)) => {
@@ -247,22 +261,36 @@ fn place_robot<'a>(
                     base + Vec3::new(0.0, 0.0, links.base_radius_m + 0.05),
                     Vec3::new(base.x, base.y, shoulder.z),
                     shrink(links.base_radius_m),
+                    link,
                 ),
-                Outline::capsule("upper arm", shoulder, elbow, shrink(links.upper_arm_radius_m)),
-                Outline::capsule("forearm", elbow, frames.forearm_start, shrink(links.forearm_radius_m)),
-                Outline::capsule("forearm", frames.forearm_start, frames.wrist_centre, shrink(links.forearm_radius_m)),
-                Outline::capsule("wrist", frames.wrist_centre, frames.flange.translation, shrink(links.wrist_radius_m)),
+                Outline::capsule("upper arm", shoulder, elbow, shrink(links.upper_arm_radius_m), link + 1),
+                Outline::capsule("forearm", elbow, frames.forearm_start, shrink(links.forearm_radius_m), link + 2),
+                Outline::capsule(
+                    "forearm",
+                    frames.forearm_start,
+                    frames.wrist_centre,
+                    shrink(links.forearm_radius_m),
+                    link + 2,
+                ),
+                Outline::capsule(
+                    "wrist",
+                    frames.wrist_centre,
+                    frames.flange.translation,
+                    shrink(links.wrist_radius_m),
+                    link + 3,
+                ),
             ] {
                 emit(outline);
             }
+            link += 4;
             robot.tool_at(&frames)
         }
         _ => robot.tool_transform_at(config),
     };
-    place_tool(robot, &tool, carried.as_ref(), gripper_closed, emit);
+    place_tool(robot, &tool, carried.as_ref(), gripper_closed, link, emit);
     if let Some(piece) = carried {
         let half = Vec3::from(piece.size) / 2.0 - Vec3::splat(SKIN_M);
-        emit(Outline::cuboid(BodyName::Held(piece.name), tool * piece.in_tool, half));
+        emit(Outline::cuboid(BodyName::Held(piece.name), tool * piece.in_tool, half, link + 1));
     }
     tool
 }
@@ -287,6 +315,7 @@ fn place_tool<'a>(
     tool: &Transform,
     held: Option<&Carried>,
     gripper_closed: bool,
+    link: u8,
     emit: &mut impl FnMut(Outline<'a>),
 ) {
     let spec = &robot.description.tool;
@@ -308,13 +337,14 @@ fn place_tool<'a>(
             let column_half = Vec3::new(0.06, 0.06, ((spec.length_m + column_top) / 2.0).max(0.001));
             let (jaw, gripper) = (BodyName::Plain(GRIPPER_JAW), BodyName::Plain(GRIPPER));
             for outline in [
-                Outline::cuboid(jaw, at(Vec3::new(0.0, finger_y, finger_z)), shrunk(finger_half)),
-                Outline::cuboid(jaw, at(Vec3::new(0.0, -finger_y, finger_z)), shrunk(finger_half)),
-                Outline::cuboid(gripper, at(Vec3::new(0.0, 0.0, palm_z)), shrunk(palm_half)),
+                Outline::cuboid(jaw, at(Vec3::new(0.0, finger_y, finger_z)), shrunk(finger_half), link),
+                Outline::cuboid(jaw, at(Vec3::new(0.0, -finger_y, finger_z)), shrunk(finger_half), link),
+                Outline::cuboid(gripper, at(Vec3::new(0.0, 0.0, palm_z)), shrunk(palm_half), link),
                 Outline::cuboid(
                     gripper,
                     at(Vec3::new(0.0, 0.0, (column_top - spec.length_m) / 2.0)),
                     shrunk(column_half),
+                    link,
                 ),
             ] {
                 emit(outline);
@@ -323,7 +353,7 @@ fn place_tool<'a>(
         EffectorKind::Suction => {
             let cup_half = Vec3::new(0.05, 0.05, spec.length_m / 2.0);
             let at_cup = at(Vec3::new(0.0, 0.0, -spec.length_m / 2.0));
-            emit(Outline::cuboid(BodyName::Plain(SUCTION_CUP), at_cup, shrunk(cup_half)));
+            emit(Outline::cuboid(BodyName::Plain(SUCTION_CUP), at_cup, shrunk(cup_half), link));
         }
     }
 }
@@ -346,68 +376,85 @@ fn exempt(part: &Body, body: &Body) -> bool {
 }
 
 /// Two bodies that touch: a robot part (its place in the robot's bodies, and its name)
-/// and a scene body.
+/// and a scene body, or another of the robot's own (its place among them too).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contact {
     pub part_index: usize,
     pub part: String,
     pub obstacle: String,
+    /// The place of the other body among the robot's, when the robot hit itself.
+    pub own_part_index: Option<usize>,
 }
 
 /// The first pair of robot and scene bodies that overlap.
 pub fn first_contact(robot_bodies: &[Body], scene: &[Body]) -> Option<Contact> {
-    for (part_index, part) in robot_bodies.iter().enumerate() {
-        for body in scene {
-            if !exempt(part, body) && part.touches(body) {
-                return Some(Contact { part_index, part: part.name.to_string(), obstacle: body.name.to_string() });
+    let (part_index, j) = first_touching(robot_bodies, scene, |i, j| !exempt(&robot_bodies[i], &scene[j]))?;
+    Some(Contact {
+        part_index,
+        part: robot_bodies[part_index].name.to_string(),
+        obstacle: scene[j].name.to_string(),
+        own_part_index: None,
+    })
+}
+
+/// The first pair (i of `a`, j of `b`) that `tested` keeps and that overlaps.
+pub fn first_touching(a: &[Body], b: &[Body], tested: impl Fn(usize, usize) -> bool) -> Option<(usize, usize)> {
+    for (i, first) in a.iter().enumerate() {
+        for (j, second) in b.iter().enumerate() {
+            if tested(i, j) && first.touches(second) {
+                return Some((i, j));
             }
         }
     }
     None
 }
 
-/// Measures how far the robot is from the scene; a sweep keeps one for all its samples,
-/// so that its working list is allocated once and the nearest pair of one sample is
-/// tried first at the next.
+/// Measures how far apart two sets of bodies are (the robot and the scene, or the
+/// robot and itself); a sweep keeps one for all its samples, so that its working list
+/// is allocated once and the nearest pair of one sample is tried first at the next.
 #[derive(Default)]
 pub struct Clearance {
-    /// Pairs (the squared distance of their boxes, robot part, scene body) still to
-    /// measure.
+    /// Pairs (the squared distance of their boxes, a body of the first set, one of the
+    /// second) still to measure.
     candidates: Vec<(f64, usize, usize)>,
-    /// The pair (robot part, scene body) found nearest by the last measurement.
+    /// The pair found nearest by the last measurement.
     last_nearest: Option<(usize, usize)>,
 }
 
 impl Clearance {
     /// How far the robot's bodies are from the scene, at least, metres: 0 where two
-    /// touch. The pair nearest at the last sample is measured exactly first
-    /// (microseconds): between two samples the robot moves little, so it is still the
-    /// nearest or close to it. Then every pair's boxes are measured (nanoseconds each),
-    /// and, nearest boxes first, only the pairs whose boxes are nearer than the nearest
-    /// bodies found so far are measured exactly: no other pair can be nearer (a body
-    /// lies inside its box), so this is the minimum over every pair, for a handful of
-    /// exact measurements.
+    /// touch. See [`measure_pairs`](Self::measure_pairs).
     pub fn measure(&mut self, robot_bodies: &[Body], scene: &[Body]) -> f64 {
+        self.measure_pairs(robot_bodies, scene, |i, j| !exempt(&robot_bodies[i], &scene[j]))
+    }
+
+    /// How far apart the pairs of bodies (i of `a`, j of `b`) that `tested` keeps are,
+    /// at least, metres: 0 where two touch. The pair nearest at the last sample is
+    /// measured exactly first (microseconds): between two samples the robot moves
+    /// little, so it is still the nearest or close to it. Then every pair's boxes are
+    /// measured (nanoseconds each), and, nearest boxes first, only the pairs whose
+    /// boxes are nearer than the nearest bodies found so far are measured exactly: no
+    /// other pair can be nearer (a body lies inside its box), so this is the minimum
+    /// over every pair, for a handful of exact measurements.
+    pub fn measure_pairs(&mut self, a: &[Body], b: &[Body], tested: impl Fn(usize, usize) -> bool) -> f64 {
         let exact = |i: usize, j: usize| {
-            let (part, body) = (&robot_bodies[i], &scene[j]);
-            exact_distance(part, body, box_distance_squared(&part.aabb, &body.aabb).sqrt())
+            let (first, second) = (&a[i], &b[j]);
+            exact_distance(first, second, box_distance_squared(&first.aabb, &second.aabb).sqrt())
         };
-        let last = self
-            .last_nearest
-            .filter(|&(i, j)| i < robot_bodies.len() && j < scene.len() && !exempt(&robot_bodies[i], &scene[j]));
+        let last = self.last_nearest.filter(|&(i, j)| i < a.len() && j < b.len() && tested(i, j));
         let mut nearest = last.map_or(f64::INFINITY, |(i, j)| exact(i, j));
         let mut nearest_pair = last;
         self.candidates.clear();
         let within = nearest * nearest;
-        for (i, part) in robot_bodies.iter().enumerate() {
-            for (j, body) in scene.iter().enumerate() {
-                let squared = box_distance_squared(&part.aabb, &body.aabb);
-                if squared < within && !exempt(part, body) && last != Some((i, j)) {
+        for (i, first) in a.iter().enumerate() {
+            for (j, second) in b.iter().enumerate() {
+                let squared = box_distance_squared(&first.aabb, &second.aabb);
+                if squared < within && last != Some((i, j)) && tested(i, j) {
                     self.candidates.push((squared, i, j));
                 }
             }
         }
-        self.candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        self.candidates.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
         for &(squared, i, j) in &self.candidates {
             if nearest == 0.0 || squared >= nearest * nearest {
                 break;

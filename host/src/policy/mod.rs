@@ -1,11 +1,12 @@
 //! The safety policy: the one place that may refuse a motion before it happens. Every
 //! checked point of a planned motion is tested against the task's workspace box and for
 //! collisions of the arm, the effector and the held piece against the floor, tables,
-//! obstacles and pieces; joint limits, reach and jumps are checked by the planner at the
-//! same points.
+//! obstacles and pieces, and against the robot's own links; joint limits, reach and
+//! jumps are checked by the planner at the same points.
 
 pub mod collision;
 mod distance;
+pub mod self_collision;
 pub mod sweep;
 
 use crate::action::{ActionError, ActionErrorKind};
@@ -39,10 +40,12 @@ pub fn check_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     sweep_plan(robot, plan, world, work).map_err(|refusal| refusal.error)
 }
 
-/// Sweeps a plan against the scene and the workspace. The way is checked continuously:
-/// from each checked configuration the next is as far on as the robot's clearance there
-/// allows, and never farther than the skin, by the motion bound of sweep.rs; so nothing
-/// the robot or its load passes is missed between two checks, however thin. The bound
+/// Sweeps a plan against the scene, the robot itself and the workspace. The way is
+/// checked continuously: from each checked configuration the next is as far on as the
+/// robot's clearance there allows, and never farther than the skin, by the motion bound
+/// of sweep.rs; so nothing the robot or its load passes is missed between two checks,
+/// however thin. Two of the robot's own bodies each move by at most the bound, so they
+/// close in by at most twice it: half their clearance is what they allow. The bound
 /// adds up along the planner's points, so a check far from everything reaches past
 /// several of them. Each check is charged to `work`. A refusal says where the motion was
 /// stopped.
@@ -61,10 +64,15 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     };
     // How far the robot may move before the next check; the start is where it stands.
     let mut clearance = collision::Clearance::default();
+    let own_pairs = self_collision::SelfPairs::new(robot, start);
+    let mut own_clearance = collision::Clearance::default();
+    let mut free_at = |bodies: &[collision::Body]| {
+        clearance.measure(bodies, &scene).min(own_pairs.clearance(&mut own_clearance, bodies) / 2.0)
+    };
     // The robot's bodies at the check, one list for the whole sweep.
     let mut bodies = Vec::with_capacity(12);
     let start_tool = collision::place_robot_bodies(robot, start, world, &mut bodies);
-    let mut free = clearance.measure(&bodies, &scene);
+    let mut free = free_at(&bodies);
     // How far the robot may move and still be clear of everything, the tool inside the
     // workspace: planner points within it need no check of their own.
     let mut margin = free.min(workspace_margin(start_tool.translation, world.workspace.as_ref()));
@@ -99,9 +107,10 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
         {
             return Err(Refusal { error, swept: swept_to(index, config), contact: None });
         }
-        free = clearance.measure(&bodies, &scene);
+        free = free_at(&bodies);
         if free <= 0.0
-            && let Some(contact) = collision::first_contact(&bodies, &scene)
+            && let Some(contact) =
+                collision::first_contact(&bodies, &scene).or_else(|| own_pairs.first_contact(&bodies))
         {
             let tool = robot.tool_pose_at(&config);
             let error = ActionError::new(

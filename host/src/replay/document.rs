@@ -381,7 +381,10 @@ fn ghost(entry: &crate::cell::trace::TraceEntry, robot: &Robot, report: &Report<
     }
     let contact = entry.contact.as_ref().map(|contact| ContactView {
         robot: robot_ids.get(contact.part_index).cloned().unwrap_or_else(|| body_id(&contact.part)),
-        scene: contact.obstacle.clone(),
+        scene: contact
+            .own_part_index
+            .and_then(|i| robot_ids.get(i).cloned())
+            .unwrap_or_else(|| contact.obstacle.clone()),
     });
     Ghost { poses, path, contact }
 }

@@ -1,0 +1,62 @@
+//! The robot against itself: which pairs of its own bodies the sweep tests. A link is
+//! joined to the one it hangs from, so neighbours in the kinematic chain (one link
+//! apart, or parts of the same link) are never tested; nor are bodies that already
+//! touch with the arm at its home joints (how the robot's description builds it, not a
+//! collision). Every other pair is: the held piece, the effector and each link against
+//! the links farther down the chain, and a mobile manipulator's arm and load against its
+//! wheeled base (whose box covers its wheels).
+
+use super::collision::{self, Body, Clearance, Contact};
+use crate::robot::{Configuration, Robot};
+
+/// The pairs of the robot's bodies that may not touch, for one robot in one sweep.
+pub struct SelfPairs {
+    /// How many bodies the robot has without a held piece.
+    own: usize,
+    /// For each pair (i, j) of those, whether they touch at home: `own × own`, row-major.
+    touching_at_home: Vec<bool>,
+}
+
+impl SelfPairs {
+    /// The pairs for `robot`, from its bodies at its home joints (where `config`'s base
+    /// stands, the gripper open, holding nothing).
+    pub fn new(robot: &Robot, config: &Configuration) -> Self {
+        let home =
+            Configuration { joints: robot.description.arm.as_ref().map_or(config.joints, |arm| arm.home), ..*config };
+        let outlines = collision::robot_outlines(robot, &home, None, false);
+        let bodies: Vec<Body> = outlines.into_iter().map(Body::from).collect();
+        let own = bodies.len();
+        let mut touching_at_home = vec![false; own * own];
+        for i in 0..own {
+            for j in 0..own {
+                touching_at_home[i * own + j] = i != j && bodies[i].touches(&bodies[j]);
+            }
+        }
+        Self { own, touching_at_home }
+    }
+
+    /// Whether bodies `i` and `j` of `bodies` (as the sweep places them, the held piece
+    /// last) are tested against each other: each pair once (i < j), not neighbours in
+    /// the chain, not touching at home.
+    pub fn tested(&self, bodies: &[Body], i: usize, j: usize) -> bool {
+        i < j
+            && bodies[j].link.abs_diff(bodies[i].link) >= 2
+            && !(j < self.own && self.touching_at_home[i * self.own + j])
+    }
+
+    /// How far the robot's bodies are from each other, at least, over the tested pairs.
+    pub fn clearance(&self, measure: &mut Clearance, bodies: &[Body]) -> f64 {
+        measure.measure_pairs(bodies, bodies, |i, j| self.tested(bodies, i, j))
+    }
+
+    /// The first tested pair that overlaps, as a contact naming both bodies.
+    pub fn first_contact(&self, bodies: &[Body]) -> Option<Contact> {
+        let (i, j) = collision::first_touching(bodies, bodies, |i, j| self.tested(bodies, i, j))?;
+        Some(Contact {
+            part_index: j,
+            part: bodies[j].name.to_string(),
+            obstacle: format!("the robot's own {}", bodies[i].name),
+            own_part_index: Some(i),
+        })
+    }
+}
