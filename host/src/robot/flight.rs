@@ -1,9 +1,10 @@
 //! The quadrotor's flight model: its limits, how long a flight takes and the power it
 //! draws.
 //!
-//! Flights are straight lines between hover points, timed by a trapezoidal profile
-//! for the horizontal and the vertical part (each with its own top speed, the same
-//! acceleration), plus a settling time to hover steadily at the end. Power comes from
+//! Flights are straight lines between hover points, timed by one trapezoidal profile
+//! along the line, its top speed and acceleration the largest that keep the speed
+//! (and the acceleration) within the limits as a vector and in its horizontal and
+//! vertical parts, plus a settling time to hover steadily at the end. Power comes from
 //! momentum theory: hovering with total mass m needs thrust T = m·g and draws
 //!
 //!   P_hover = T^1.5 / (FM · η · sqrt(2 · ρ · A))
@@ -102,17 +103,38 @@ impl FlightSection {
     }
 
     /// Time of a straight flight of `horizontal_m` and `vertical_m` (signed), ending in a
-    /// steady hover, seconds.
+    /// steady hover, seconds: one trapezoid along the line, so that a diagonal flight is
+    /// no faster as a vector than `max_speed_m_s` (timing each axis on its own would let
+    /// the two parts add up beyond it).
     pub fn flight_duration_s(&self, horizontal_m: f64, vertical_m: f64) -> f64 {
-        let horizontal = trapezoid_duration(horizontal_m, self.max_speed_m_s, self.max_accel_m_s2);
-        let vertical = trapezoid_duration(vertical_m.abs(), self.max_vertical_speed_m_s, self.max_accel_m_s2);
-        horizontal.max(vertical) + self.hover_settle_s
+        let length = horizontal_m.hypot(vertical_m);
+        if length <= 0.0 {
+            return self.hover_settle_s;
+        }
+        let (across, up) = (horizontal_m.abs() / length, vertical_m.abs() / length);
+        let speed = along_line(self.max_speed_m_s, self.max_vertical_speed_m_s, across, up);
+        let accel = along_line(self.max_accel_m_s2, self.max_accel_m_s2, across, up);
+        trapezoid_duration(length, speed, accel) + self.hover_settle_s
     }
 
     /// Height of the airframe's centre above its landing spot when it stands on its legs.
     pub fn landed_centre_height_m(&self) -> f64 {
         self.leg_height_m + self.body_size_m[2] / 2.0
     }
+}
+
+/// The largest magnitude along a line whose unit direction has horizontal part
+/// `across` and vertical part `up` that keeps the magnitude and the horizontal part
+/// within `limit` and the vertical part within `vertical_limit`.
+fn along_line(limit: f64, vertical_limit: f64, across: f64, up: f64) -> f64 {
+    let mut largest = limit;
+    if across > 0.0 {
+        largest = largest.min(limit / across);
+    }
+    if up > 0.0 {
+        largest = largest.min(vertical_limit / up);
+    }
+    largest
 }
 
 #[cfg(test)]
@@ -156,9 +178,43 @@ mod tests {
     }
 
     #[test]
-    fn a_flight_is_timed_by_its_slower_axis_plus_settling() {
+    fn a_flight_is_timed_along_its_line_plus_settling() {
+        let uav = quadrotor();
+        // √17 m along the line; 1 m up in √17 m leaves the 2 m/s speed limit binding:
+        // √17 / 2 + 2 / 2 s, and 0.5 s to settle.
+        let expected = 17_f64.sqrt() / 2.0 + 1.0 + 0.5;
+        assert!((uav.flight_duration_s(4.0, 1.0) - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn straight_across_or_straight_up_takes_one_axis_s_trapezoid() {
         let uav = quadrotor();
         // 4 m across at 2 m/s, 2 m/s²: 2 + 1 = 3 s; 1 m up at 1 m/s: 1 + 0.5 = 1.5 s.
-        assert!((uav.flight_duration_s(4.0, 1.0) - 3.5).abs() < 1e-12);
+        assert!((uav.flight_duration_s(4.0, 0.0) - 3.5).abs() < 1e-12);
+        assert!((uav.flight_duration_s(0.0, -1.0) - 2.0).abs() < 1e-12);
+        assert_eq!(uav.flight_duration_s(0.0, 0.0), 0.5);
+    }
+
+    /// The top speed of a rest-to-rest trapezoid of `length` at `accel` that takes
+    /// `duration`: the smaller root of v² − a·T·v + a·L = 0 (T = L/v + v/a), or the
+    /// triangle's peak √(a·L) where the two roots meet.
+    fn peak_speed(length: f64, duration: f64, accel: f64) -> f64 {
+        let discriminant = (accel * duration).powi(2) - 4.0 * accel * length;
+        (accel * duration - discriminant.max(0.0).sqrt()) / 2.0
+    }
+
+    #[test]
+    fn no_diagonal_flight_is_faster_than_a_limit_as_a_vector_or_by_axis() {
+        let mut uav = quadrotor();
+        (uav.max_speed_m_s, uav.max_vertical_speed_m_s) = (1.5, 0.8);
+        for degrees in (0..=90).step_by(5) {
+            let angle = f64::from(degrees).to_radians();
+            let (across, up) = (6.0 * angle.cos(), 6.0 * angle.sin());
+            let cruise = uav.flight_duration_s(across, up) - uav.hover_settle_s;
+            let peak = peak_speed(6.0, cruise, uav.max_accel_m_s2);
+            assert!(peak <= uav.max_speed_m_s + 1e-9, "{degrees}°: {peak} m/s along the line");
+            assert!(peak * angle.cos() <= uav.max_speed_m_s + 1e-9, "{degrees}°: across");
+            assert!(peak * angle.sin() <= uav.max_vertical_speed_m_s + 1e-9, "{degrees}°: up");
+        }
     }
 }
