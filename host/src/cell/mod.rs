@@ -2,16 +2,18 @@
 //! for is planned by the robot, checked by the safety policy, applied to the world and
 //! written to the trace here, in one place.
 
+mod grasp_angle;
 pub mod trace;
 
 use crate::action::{Action, ActionError, ActionErrorKind, ActionValue};
-use crate::geometry::{Pose, Position, Vec3, wrap_angle};
+use crate::geometry::{Pose, Position, Vec3};
 use crate::policy;
 use crate::robot::base::{PathError, RobotExtent, blocked_regions, plan_path};
 use crate::robot::{Configuration, ContactMode, EffectorKind, Plan, Robot, energy};
 use crate::sim::{FLOOR, Fixture, World};
 use crate::task::{PersonStep, Task};
 use crate::work::WorkMeter;
+use grasp_angle::grasp_misalignment_deg;
 use trace::{CallSite, Effect, RobotState, TraceEntry};
 
 /// How long the world runs on after the program, to see whether the structure stands.
@@ -765,17 +767,6 @@ fn piece_poses(world: &World) -> Vec<Pose> {
 
 fn check_pose(pose: &Pose) -> Result<(), ActionError> {
     pose.check_finite().map_err(ActionError::invalid_argument)
-}
-
-/// How far the tool's orientation is from grasping a piece of `size` lying at `piece`,
-/// degrees: a box looks the same turned by 180° about its vertical axis (90° if its
-/// footprint is square).
-fn grasp_misalignment_deg(tool: &Pose, piece: &Pose, size: [f64; 3]) -> f64 {
-    let symmetry = if (size[0] - size[1]).abs() < 1e-9 { std::f64::consts::FRAC_PI_2 } else { std::f64::consts::PI };
-    let yaw = wrap_angle(tool.yaw - piece.yaw);
-    let yaw_off = (yaw - symmetry * (yaw / symmetry).round()).abs();
-    let tilt = wrap_angle(tool.pitch - piece.pitch).abs().max(wrap_angle(tool.roll - piece.roll).abs());
-    yaw_off.max(tilt).to_degrees()
 }
 
 fn effector_word(kind: EffectorKind) -> &'static str {
