@@ -69,3 +69,26 @@ for x in [0.35, 0.6]:
     assert!(printed[0].starts_with("move_joints refused (collision): the "), "{}", printed[0]);
     assert_eq!(printed[1], "free");
 }
+
+#[test]
+fn a_piece_let_go_over_the_mobile_base_lands_on_its_deck_not_through_it() {
+    // The robot's bodies are solids in the physics: a column (0.2 m, held 0.03 m below
+    // its top) let go over the deck (its top at 0.45 m, less the 2 mm skin) stands on
+    // it, its grasp point 0.17 m above the deck, not on the floor.
+    let source = "\
+check_gripper()
+navigate_to(get_area_position('column_station'))
+pick = get_pick_position('column_1')
+up = [pick[0], pick[1], pick[2] + 0.25, pick[3], pick[4], pick[5]]
+move_to(up)
+move_to(pick)
+close_gripper()
+move_to(up)
+move_joints([0.15, -2.4, 0.75, pick[3], pick[4], pick[5]])
+open_gripper()
+print(get_pick_position('column_1')[2])
+";
+    let printed = outcomes("tasks/02-timber-frame.toml", source);
+    let z: f64 = printed[0].parse().unwrap();
+    assert!((z - (0.448 + 0.17)).abs() < 0.003, "the column's grasp point rests at {z} m");
+}

@@ -110,6 +110,16 @@ impl Position {
 pub use rapier3d_f64::glamx::{DMat3 as Mat3, DQuat as Quat, DVec3 as Vec3, EulerRot};
 pub use rapier3d_f64::math::Pose as Transform;
 
+/// A solid's shape and size: the robot's bodies, as the safety policy tests them and
+/// the physics lets pieces rest on them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Form {
+    /// Between two points (world frame), of a radius.
+    Capsule { a: Vec3, b: Vec3, radius: f64 },
+    /// A box of these half extents, placed by the body's pose.
+    Cuboid { half: Vec3 },
+}
+
 impl Position {
     pub fn to_vec(&self) -> Vec3 {
         Vec3::new(self.x, self.y, self.z)

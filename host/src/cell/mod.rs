@@ -7,7 +7,7 @@ pub mod trace;
 
 use crate::action::{Action, ActionError, ActionErrorKind, ActionValue};
 use crate::geometry::{Pose, Position, Vec3};
-use crate::policy;
+use crate::policy::{self, collision};
 use crate::robot::base::{PathError, RobotExtent, blocked_regions, plan_path};
 use crate::robot::{Configuration, ContactMode, EffectorKind, Plan, Robot, energy};
 use crate::sim::{FLOOR, Fixture, World};
@@ -154,6 +154,7 @@ impl Cell {
     /// Ends the run: physics runs on and every piece's drift is recorded.
     pub fn finish(&mut self) {
         let before: Vec<Pose> = self.world.pieces.iter().map(|p| p.pose).collect();
+        self.robot_into_physics();
         self.world.run_on(STABILITY_RUN_S);
         let drift = self
             .world
@@ -590,6 +591,7 @@ impl Cell {
                 ),
             ));
         }
+        self.robot_into_physics();
         let mut placed = Vec::new();
         for name in &step.places {
             let index = self.world.piece_index(name)?;
@@ -722,11 +724,20 @@ impl Cell {
 
     /// Lets go of the held piece, if any; the world settles.
     fn release(&mut self) -> Done {
+        self.robot_into_physics();
         let effect = match self.world.release() {
             Some((object, settled_m)) => Effect::Released { object, settled_mm: settled_m * 1000.0 },
             None => Effect::Opened,
         };
         Done { effect: Some(effect), ..Done::took(self.actuation_time()) }
+    }
+
+    /// The robot's bodies, where it stands, into the physics that runs next.
+    fn robot_into_physics(&mut self) {
+        let outlines =
+            collision::robot_outlines(&self.robot, &self.robot.configuration(), None, self.robot.gripper_closed);
+        let bodies: Vec<_> = outlines.iter().map(|outline| (outline.pose, outline.form)).collect();
+        self.world.place_robot(&bodies);
     }
 
     fn require_effector(&self, action: &Action, needed: EffectorKind) -> Result<(), ActionError> {

@@ -85,14 +85,7 @@ impl Solid {
     }
 }
 
-/// A body's shape and size.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Form {
-    /// Between two points (world frame), of a radius.
-    Capsule { a: Vec3, b: Vec3, radius: f64 },
-    /// A box of these half extents, placed by the body's pose.
-    Cuboid { half: Vec3 },
-}
+pub use crate::geometry::Form;
 
 /// A robot body as data: its name, its pose and its form. What the replay and the glTF
 /// export draw; a [`Body`] made from it adds what the collision tests need (parry's

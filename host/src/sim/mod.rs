@@ -8,7 +8,7 @@ pub mod physics;
 use rapier3d_f64::prelude::RigidBodyHandle;
 
 use crate::action::ActionError;
-use crate::geometry::{Pose, Position, Transform, Vec3};
+use crate::geometry::{Form, Pose, Position, Transform, Vec3};
 use crate::robot::EffectorKind;
 use crate::task::TaskFile;
 use physics::Physics;
@@ -241,6 +241,14 @@ impl World {
             self.physics.place_held(self.pieces[index].body, &pose);
             self.pieces[index].pose = Pose::from_transform(&pose);
         }
+    }
+
+    /// Puts the robot's bodies (each a pose and a form) where it stands now, for the
+    /// physics that runs next: a piece let go lands on the robot, not through it. The
+    /// bodies overlapping the held piece, which hold it, are left out.
+    pub fn place_robot(&mut self, bodies: &[(Transform, Form)]) {
+        let held = self.held.map(|held| self.pieces[held.index].body);
+        self.physics.place_robot(bodies, held);
     }
 
     /// The tool lets go: the piece falls and the world settles. Returns its name and

@@ -1,5 +1,6 @@
 //! The rapier3d world behind the scene: fixed tables and obstacles, pieces as dynamic
-//! boxes, a held piece as a kinematic body that follows the tool.
+//! boxes, a held piece as a kinematic body that follows the tool, and the robot's
+//! bodies, where it stands when physics runs, as fixed solids a piece can land on.
 //!
 //! Settings (chosen so that a three-row wall of 0.2 m bricks settles to well under
 //! 1 mm, see the tests in sim/mod.rs): a 1/250 s step solved in 6 substeps (rapier runs
@@ -10,12 +11,13 @@
 //! millimetres), friction 0.7, no restitution. The rest windows are in seconds, so they
 //! do not follow the step.
 
+use rapier3d_f64::parry::query::intersection_test;
 use rapier3d_f64::prelude::{
-    ColliderBuilder, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
-    SpringCoefficients,
+    ColliderBuilder, ColliderHandle, IntegrationParameters, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    RigidBodyType, SpringCoefficients,
 };
 
-use crate::geometry::{Transform, Vec3};
+use crate::geometry::{Form, Transform, Vec3};
 
 /// Simulation step, seconds.
 pub const TIME_STEP_S: f64 = 1.0 / 250.0;
@@ -39,6 +41,8 @@ pub struct Physics {
     world: PhysicsWorld,
     /// Steps taken so far: the host's work, metered per run (see work.rs).
     steps: u64,
+    /// The robot's bodies as they stood when physics last ran.
+    robot: Vec<ColliderHandle>,
 }
 
 impl Physics {
@@ -52,7 +56,35 @@ impl Physics {
             num_solver_iterations: SOLVER_ITERATIONS,
             ..IntegrationParameters::default()
         };
-        Self { world, steps: 0 }
+        Self { world, steps: 0, robot: Vec::new() }
+    }
+
+    /// Puts the robot's bodies where it stands now (each a pose and a form), in place of
+    /// where they stood before, leaving out any that overlaps the piece `letting_go`
+    /// (the jaws or the cup that held it: they open or stop sucking as it is let go).
+    pub fn place_robot(&mut self, bodies: &[(Transform, Form)], letting_go: Option<RigidBodyHandle>) {
+        let PhysicsWorld { colliders, bodies: rigid, islands, soft_bodies, .. } = &mut self.world;
+        for handle in self.robot.drain(..) {
+            colliders.remove(handle, islands, rigid, soft_bodies, true);
+        }
+        let piece = letting_go.and_then(|handle| rigid.get(handle)).and_then(|body| {
+            let collider = body.colliders().first().and_then(|&c| colliders.get(c))?;
+            Some((*collider.position(), collider.shared_shape().clone()))
+        });
+        for (pose, form) in bodies {
+            let builder = match *form {
+                Form::Capsule { a, b, radius } => ColliderBuilder::capsule_from_endpoints(a, b, radius).position(*pose),
+                Form::Cuboid { half } => ColliderBuilder::cuboid(half.x, half.y, half.z).position(*pose),
+            };
+            let collider = builder.friction(FRICTION).restitution(0.0).build();
+            let overlaps = piece.as_ref().is_some_and(|(at, shape)| {
+                intersection_test(collider.position(), collider.shape(), at, shape.as_ref())
+                    .is_ok_and(|r| r.intersecting)
+            });
+            if !overlaps {
+                self.robot.push(colliders.insert(collider));
+            }
+        }
     }
 
     /// Steps taken since the world was made.
