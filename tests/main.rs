@@ -23,6 +23,6 @@ mod python_support;
 mod python_tiers;
 mod replay;
 mod sandbox_limits;
-mod self_collision;
+mod robot_bodies;
 mod tasks;
 mod trusted_cache;

@@ -343,6 +343,7 @@ impl Cell {
                 if *action == Action::CheckGripper && !self.robot.gripper_closed {
                     return Ok(Done { effect: Some(Effect::Opened), ..Done::took(0.0) });
                 }
+                policy::check_gripper_opening(&self.robot, &self.world, &mut self.work)?;
                 self.robot.gripper_closed = false;
                 Ok(self.release())
             }

@@ -280,7 +280,7 @@ fn place_robot<'a>(
         }
         _ => robot.tool_transform_at(config),
     };
-    place_tool(robot, &tool, carried.as_ref(), gripper_closed, link, emit);
+    place_tool(robot, &tool, half_gap(robot, carried.as_ref(), gripper_closed), link, emit);
     if let Some(piece) = carried {
         let half = Vec3::from(piece.size) / 2.0 - Vec3::splat(SKIN_M);
         emit(Outline::cuboid(BodyName::Held(piece.name), tool * piece.in_tool, half, link + 1));
@@ -303,24 +303,12 @@ pub const HELD_PREFIX: &str = "held ";
 
 /// The effector's boxes in the tool frame (Z out of the tool, origin at the tool centre),
 /// each handed to `emit`: the jaws closed on `held`, or on nothing, or open.
-fn place_tool<'a>(
-    robot: &Robot,
-    tool: &Transform,
-    held: Option<&Carried>,
-    gripper_closed: bool,
-    link: u8,
-    emit: &mut impl FnMut(Outline<'a>),
-) {
+fn place_tool<'a>(robot: &Robot, tool: &Transform, half_gap: f64, link: u8, emit: &mut impl FnMut(Outline<'a>)) {
     let spec = &robot.description.tool;
     let at = |offset: Vec3| *tool * Transform::from_translation(offset);
     let shrunk = |half: Vec3| (half - Vec3::splat(SKIN_M)).max(Vec3::splat(0.001));
     match spec.kind {
         EffectorKind::Gripper => {
-            let half_gap = match held {
-                Some(piece) => piece.size[1] / 2.0,
-                None if gripper_closed => 0.01,
-                None => spec.opening_width_m / 2.0,
-            };
             let finger_half = Vec3::new(0.04, spec.finger_thickness_m / 2.0, spec.finger_length_m / 2.0);
             let finger_z = JAW_TIP_BEYOND_TCP_M - spec.finger_length_m / 2.0;
             let finger_y = half_gap + spec.finger_thickness_m / 2.0;
@@ -349,6 +337,36 @@ fn place_tool<'a>(
             emit(Outline::cuboid(BodyName::Plain(SUCTION_CUP), at_cup, shrunk(cup_half), link));
         }
     }
+}
+
+/// How far each of the gripper's jaws stands from the tool's axis, metres: on the
+/// held piece's sides, nearly shut on nothing, or open.
+fn half_gap(robot: &Robot, held: Option<&Carried>, gripper_closed: bool) -> f64 {
+    match held {
+        Some(piece) => piece.size[1] / 2.0,
+        None if gripper_closed => 0.01,
+        None => robot.description.tool.opening_width_m / 2.0,
+    }
+}
+
+/// Where the jaws of a gripper that opens now start and end (their distance from the
+/// tool's axis, metres); none for a suction cup or a gripper already open.
+pub fn jaw_travel(robot: &Robot, world: &World) -> Option<(f64, f64)> {
+    if robot.description.tool.kind != EffectorKind::Gripper || !robot.gripper_closed {
+        return None;
+    }
+    let held = world.held_state().map(|held| {
+        let piece = &world.pieces[held.index];
+        Carried { name: &piece.name, size: piece.size, in_tool: held.in_tool }
+    });
+    Some((half_gap(robot, held.as_ref(), true), half_gap(robot, None, false)))
+}
+
+/// The effector's bodies with the tool at `tool` and the jaws `half_gap` from its axis.
+pub fn tool_bodies<'w>(robot: &Robot, tool: &Transform, half_gap: f64) -> Vec<Body<'w>> {
+    let mut bodies = Vec::with_capacity(4);
+    place_tool(robot, tool, half_gap, 0, &mut |outline| bodies.push(Body::from(outline)));
+    bodies
 }
 
 /// The bounding box (lowest and highest corner) of every body but the one named `except`.

@@ -132,6 +132,36 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     }
 }
 
+/// Refuses opening the gripper where its jaws (and the palm, which widens with them),
+/// moving apart, would hit the scene: a neighbouring piece, a wall. The piece being
+/// let go is no obstacle. The jaws are checked at every skin's width of their travel,
+/// each check charged to `work`.
+pub fn check_gripper_opening(robot: &Robot, world: &World, work: &mut WorkMeter) -> Result<(), ActionError> {
+    let Some((from, to)) = collision::jaw_travel(robot, world) else {
+        return Ok(());
+    };
+    let scene = collision::scene(world);
+    let tool = robot.tool_transform();
+    let steps = ((to - from).abs() / collision::SKIN_M).ceil().max(1.0) as usize;
+    for step in 0..=steps {
+        work.charge(1)?;
+        let fraction = step as f64 / steps as f64;
+        let bodies = collision::tool_bodies(robot, &tool, from + (to - from) * fraction);
+        if let Some(contact) = collision::first_contact(&bodies, &scene) {
+            return Err(ActionError::new(
+                ActionErrorKind::Collision,
+                format!(
+                    "opening, the {} would hit {} at {:.0}% of its opening; protective stop, the gripper stayed closed",
+                    contact.part,
+                    contact.obstacle,
+                    fraction * 100.0
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// How far the tool may go from `tool`, metres, before it leaves the workspace (as far
 /// past its faces as [`check_workspace`] lets it); no limit without one.
 fn workspace_margin(tool: Vec3, workspace: Option<&Workspace>) -> f64 {

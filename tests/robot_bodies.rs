@@ -1,6 +1,7 @@
-//! The robot against itself: a held piece or a link that would pass through the
-//! robot's own links is refused as a collision naming both bodies, on the fixed arm and
-//! on the mobile manipulator, and the same motions without the overlap are free.
+//! The robot's own bodies: a held piece or a link that would pass through the robot's
+//! own links is refused as a collision naming both bodies, on the fixed arm and on the
+//! mobile manipulator, and the same motions without the overlap are free; the jaws of a
+//! gripper that opens are swept; a piece let go lands on the robot, not through it.
 
 use crate::common::report_for;
 
@@ -91,4 +92,38 @@ print(get_pick_position('column_1')[2])
     let printed = outcomes("tasks/02-timber-frame.toml", source);
     let z: f64 = printed[0].parse().unwrap();
     assert!((z - (0.448 + 0.17)).abs() < 0.003, "the column's grasp point rests at {z} m");
+}
+
+#[test]
+fn a_gripper_that_would_open_into_the_next_brick_is_refused_and_opens_where_there_is_room() {
+    // Brick 1 set down 45 mm beside brick 10, across the jaws' axis: the 30 mm jaw fits
+    // down between them, but opening moves each jaw 40 mm out, into brick 10. Set down
+    // 100 mm from it, the gripper opens.
+    let source = "\
+check_gripper()
+pick = get_pick_position('brick_1')
+up = lambda p: [p[0], p[1], p[2] + 0.3, p[3], p[4], p[5]]
+move_to(up(pick))
+move_to(pick)
+close_gripper()
+move_to(up(pick))
+for y in [-0.95 - 0.2 - 0.045, -0.95 - 0.2 - 0.1]:
+    spot = [1.45, y, pick[2] + 0.002, pick[3], pick[4], pick[5]]
+    move_to(up(spot))
+    move_to(spot)
+    try:
+        open_gripper()
+        print('opened')
+    except RuntimeError as error:
+        print(error)
+        move_to(up(spot))
+";
+    let printed = outcomes("tasks/01-brick-wall.toml", source);
+    assert_eq!(printed.len(), 2, "{printed:?}");
+    assert!(
+        printed[0].starts_with("open_gripper refused (collision): opening, the gripper jaw would hit brick_10"),
+        "{}",
+        printed[0]
+    );
+    assert_eq!(printed[1], "opened");
 }
