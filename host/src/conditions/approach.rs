@@ -29,11 +29,16 @@ struct Tube {
 
 impl Tube {
     fn contains(&self, point: Vec3) -> bool {
+        self.off_by(point) <= self.tolerance_m
+    }
+
+    /// How far `point` is from the line, metres.
+    fn off_by(&self, point: Vec3) -> f64 {
         let axis = self.top - self.bottom;
         let length_squared = axis.length_squared();
         let along =
             if length_squared > 0.0 { ((point - self.bottom).dot(axis) / length_squared).clamp(0.0, 1.0) } else { 0.0 };
-        point.distance(self.bottom + axis * along) <= self.tolerance_m
+        point.distance(self.bottom + axis * along)
     }
 
     fn at_top(&self, point: Vec3) -> bool {
@@ -48,6 +53,9 @@ enum Followed {
     /// It did not: `adjacent` is the motion next to the event (the one described),
     /// `fault` the one the verdict points at.
     Off { adjacent: usize, fault: usize },
+    /// A motion that began and ended on the line left it between its ends, farthest
+    /// at `point`.
+    LeftBetween { motion: usize, point: Vec3 },
     /// No motion there at all (nothing before the event, or nothing after it).
     NoMotion,
 }
@@ -70,6 +78,14 @@ pub(super) fn safe_approach_retreat(cell: &Cell, distance_m: f64, tolerance_m: f
                     relative(&trace[adjacent], &trace[adjacent].tool_before, &at)
                 ))
             }
+            Followed::LeftBetween { motion, point } => {
+                first = first.or(Some(motion));
+                problems.push(format!(
+                    "the {what} of {object} (action {index}) was approached by {}, which strays {:.3} m off the line {distance_m} m straight above",
+                    how(&trace[motion]),
+                    tube.off_by(point)
+                ))
+            }
             Followed::NoMotion => {
                 problems.push(format!("the {what} of {object} (action {index}) had no approach motion"))
             }
@@ -81,6 +97,14 @@ pub(super) fn safe_approach_retreat(cell: &Cell, distance_m: f64, tolerance_m: f
                 problems.push(format!(
                     "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
                     relative(&trace[adjacent], &trace[adjacent].tool_after, &at)
+                ))
+            }
+            Followed::LeftBetween { motion, point } => {
+                first = first.or(Some(motion));
+                problems.push(format!(
+                    "after the {what} of {object} (action {index}) the tool left by {}, which strays {:.3} m off the line {distance_m} m straight above",
+                    how(&trace[motion]),
+                    tube.off_by(point)
                 ))
             }
             Followed::NoMotion => {
@@ -126,12 +150,17 @@ fn follow(cell: &Cell, trace: &[TraceEntry], event: usize, way: Way, tube: &Tube
             Way::Approach => entry.tool_before,
             Way::Retreat => entry.tool_after,
         };
-        if !keeps_to(cell, entry, tube) {
-            let fault = match way {
-                Way::Approach if i == adjacent => motions.next().unwrap_or(i),
-                _ => i,
-            };
-            return Followed::Off { adjacent, fault };
+        match keeps_to(cell, entry, tube) {
+            Kept::Inside => {}
+            // Both ends on the line, the way between them off it: the motion itself.
+            Kept::LeftBetween(point) => return Followed::LeftBetween { motion: i, point },
+            Kept::EndsOff => {
+                let fault = match way {
+                    Way::Approach if i == adjacent => motions.next().unwrap_or(i),
+                    _ => i,
+                };
+                return Followed::Off { adjacent, fault };
+            }
         }
         if tube.at_top(far_end.position().to_vec()) {
             return Followed::Safe;
@@ -152,21 +181,48 @@ fn motions_from(trace: &[TraceEntry], event: usize, way: Way) -> impl Iterator<I
         .filter(|&i| trace[i].is_motion())
 }
 
-/// Whether `motion` keeps the tool inside `tube` all along: a straight motion between
-/// two points of the tube stays in it (the tube is convex); any other motion is
-/// followed through every configuration the policy swept.
-fn keeps_to(cell: &Cell, motion: &TraceEntry, tube: &Tube) -> bool {
+/// How a motion kept to the tube.
+enum Kept {
+    Inside,
+    /// It began or ended outside it.
+    EndsOff,
+    /// Both its ends are inside, the way between them is not: farthest at this point.
+    LeftBetween(Vec3),
+}
+
+/// Whether `motion` keeps the tool inside `tube` all along: one straight line between
+/// two points of the tube stays in it (the tube is convex); any other motion (a joint
+/// move, or a Cartesian path of several straight segments, whose corners may lie
+/// anywhere) is followed through every configuration the policy swept.
+fn keeps_to(cell: &Cell, motion: &TraceEntry, tube: &Tube) -> Kept {
     let ends = [motion.tool_before, motion.tool_after];
     if !ends.iter().all(|pose| tube.contains(pose.position().to_vec())) {
-        return false;
+        return Kept::EndsOff;
     }
-    motion.is_straight()
-        || motion.path.iter().all(|config| tube.contains(cell.robot.tool_pose_at(config).position().to_vec()))
+    if motion.is_straight() && !matches!(motion.effect, Some(Effect::Executed { .. })) {
+        return Kept::Inside;
+    }
+    let tool_at = |config| cell.robot.tool_pose_at(config).position().to_vec();
+    let farthest = motion
+        .path
+        .iter()
+        .map(tool_at)
+        .filter(|&point| !tube.contains(point))
+        .max_by(|a, b| tube.off_by(*a).total_cmp(&tube.off_by(*b)));
+    farthest.map_or(Kept::Inside, Kept::LeftBetween)
 }
 
 /// Where a motion started or ended, relative to the point it led to or came from.
 fn relative(motion: &TraceEntry, point: &Pose, at: &Pose) -> String {
     let (dx, dy, dz) = (point.x - at.x, point.y - at.y, point.z - at.z);
-    let how = if motion.is_straight() { "a straight move" } else { "a joint move" };
-    format!("{dz:+.3} m vertically and {:.3} m sideways ({how})", (dx * dx + dy * dy).sqrt())
+    format!("{dz:+.3} m vertically and {:.3} m sideways ({})", (dx * dx + dy * dy).sqrt(), how(motion))
+}
+
+/// What kind of motion this was, in words.
+fn how(motion: &TraceEntry) -> &'static str {
+    match motion.effect {
+        Some(Effect::Executed { cartesian: true }) => "a Cartesian path",
+        _ if motion.is_straight() => "a straight move",
+        _ => "a joint move",
+    }
 }
