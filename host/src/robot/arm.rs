@@ -11,7 +11,7 @@ use crate::geometry::{Transform, Vec3, wrap_angle};
 use crate::load::LoadError;
 use crate::robot::description::{fraction, positive};
 use crate::robot::kinematics::{ArmFrames, Joints, OpwParameters};
-use crate::robot::motion::{Interval, path_duration};
+use crate::robot::motion::{Interval, path_duration, slope_turn_rate};
 use crate::robot::numeric_ik;
 use crate::robot::urdf::UrdfChain;
 
@@ -265,7 +265,9 @@ impl Arm {
 impl Arm {
     /// Duration of a straight line sampled at `path` (uniform steps of `length` metres of
     /// tool travel and `angle` radians of its turn), at `speed` m/s: each step no faster
-    /// than the tool's speed and acceleration, nor than what any joint can follow.
+    /// than the tool's speed and acceleration, nor than what any joint can follow, and
+    /// each sample no faster than every joint's turn of slope there allows (near a
+    /// wrist flip a joint stops and reverses between two samples).
     pub fn straight_line_duration(&self, path: &[Joints], length: f64, angle: f64, speed: f64) -> f64 {
         let steps = path.len().saturating_sub(1);
         if steps == 0 {
@@ -285,20 +287,32 @@ impl Arm {
             tool_accel = tool_accel.min(2.0 * motion.angular_speed_rad_s / angle);
         }
         let scaling = motion.speed_scaling;
-        let intervals: Vec<Interval> = path
+        // Each step's joint slopes (radians per unit of u); a step where neither the
+        // tool nor any joint moves takes no time and is left out.
+        let slopes: Vec<Joints> = path
             .windows(2)
-            .map(|pair| {
+            .map(|pair| std::array::from_fn(|j| (pair[1][j] - pair[0][j]) / du))
+            .filter(|slope: &Joints| tool_rate.is_finite() || slope.iter().any(|s| *s != 0.0))
+            .collect();
+        let intervals: Vec<Interval> = slopes
+            .iter()
+            .enumerate()
+            .map(|(k, slope)| {
                 let (mut rate, mut accel) = (tool_rate, tool_accel);
+                let mut at_start = f64::INFINITY;
                 for (j, limits) in self.joints.iter().enumerate() {
-                    let slope = (pair[1][j] - pair[0][j]).abs() / du;
-                    if slope > 0.0 {
-                        rate = rate.min(limits.max_speed_deg_s.to_radians() * scaling / slope);
-                        accel = accel.min(limits.max_accel_deg_s2.to_radians() * scaling / slope);
+                    let joint_accel = limits.max_accel_deg_s2.to_radians() * scaling;
+                    let steepness = slope[j].abs();
+                    if steepness > 0.0 {
+                        rate = rate.min(limits.max_speed_deg_s.to_radians() * scaling / steepness);
+                        accel = accel.min(joint_accel / steepness);
+                    }
+                    if let Some(before) = k.checked_sub(1).map(|i| slopes[i][j]) {
+                        at_start = at_start.min(slope_turn_rate(before, slope[j], 2.0 * du, joint_accel));
                     }
                 }
-                Interval { length: du, max_rate: rate, max_accel: accel }
+                Interval { length: du, max_rate: rate, max_accel: accel, max_rate_at_start: at_start }
             })
-            .filter(|interval| interval.max_rate.is_finite())
             .collect();
         path_duration(&intervals)
     }

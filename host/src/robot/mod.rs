@@ -515,6 +515,34 @@ mod tests {
         assert!(trapezoid(0.1, arm.motion.linear_speed_m_s, arm.motion.linear_accel_m_s2) < 0.7);
     }
 
+    #[test]
+    fn a_straight_line_whose_wrist_reverses_midway_stops_the_wrist_first() {
+        let robot = irb6700();
+        let arm = robot.description.arm.as_ref().expect("an arm");
+        // 0.1 m of tool travel in 200 steps, during which joint 4 turns 0.9 rad one way
+        // and 0.9 rad back, as through a wrist flip.
+        let path: Vec<Joints> = (0..=200_i32)
+            .map(|i| {
+                let mut q = robot.joints;
+                q[3] += 0.009 * f64::from(100 - (100 - i).abs());
+                q
+            })
+            .collect();
+        let duration = arm.straight_line_duration(&path, 0.1, 0.0, arm.motion.linear_speed_m_s);
+        let joint_4 = &arm.joints[3];
+        let scaling = arm.motion.speed_scaling;
+        let (speed, accel) =
+            (joint_4.max_speed_deg_s.to_radians() * scaling, joint_4.max_accel_deg_s2.to_radians() * scaling);
+        // Out and back as two rest-to-rest moves of 0.9 rad, less what passing the turn
+        // (within one step) at the speed it allows saves: at most v_c/a each side.
+        // Turning at full speed would save the v/a of stopping and starting again (one
+        // move of 1.8 rad).
+        let passing = 1.8 * super::motion::slope_turn_rate(1.8, -1.8, 0.01, accel);
+        let stop_and_go = 2.0 * trapezoid(0.9, speed, accel) - 2.0 * passing / accel;
+        assert!(duration > stop_and_go - 0.01, "{duration} s; stopping to reverse takes {stop_and_go} s");
+        assert!(duration > trapezoid(1.8, speed, accel) + 0.8 * speed / accel, "{duration} s");
+    }
+
     fn trapezoid(distance: f64, speed: f64, accel: f64) -> f64 {
         super::motion::trapezoid_duration(distance, speed, accel)
     }
