@@ -9,6 +9,17 @@ use crate::cell::trace::{Effect, TraceEntry};
 use crate::geometry::{Pose, Vec3};
 
 use super::{ConditionOutcome, handling_events, summarize};
+use crate::task::HandlingEvents;
+
+/// What a safe approach keeps to (see `ConditionCheck::SafeApproachRetreat`).
+pub(super) struct Rule {
+    pub distance_m: f64,
+    pub tolerance_m: f64,
+    pub at: HandlingEvents,
+    pub retreat: bool,
+    pub fitting_m: f64,
+    pub up_to_z_m: Option<f64>,
+}
 
 /// Which way from a grasp or release the tool is followed.
 #[derive(Clone, Copy, PartialEq)]
@@ -25,6 +36,12 @@ struct Tube {
     bottom: Vec3,
     top: Vec3,
     tolerance_m: f64,
+    /// Motions within this of the bottom, right before it, are part of the handling
+    /// (a fit-in's drawing-out), not of the approach.
+    fitting_m: f64,
+    /// Whether the line goes on straight up past the top (a climb "up to" a height may
+    /// go higher, still vertically).
+    open_above: bool,
 }
 
 impl Tube {
@@ -34,6 +51,9 @@ impl Tube {
 
     /// How far `point` is from the line, metres.
     fn off_by(&self, point: Vec3) -> f64 {
+        if self.open_above && point.z >= self.top.z {
+            return (point - self.top).truncate().length();
+        }
         let axis = self.top - self.bottom;
         let length_squared = axis.length_squared();
         let along =
@@ -41,7 +61,18 @@ impl Tube {
         point.distance(self.bottom + axis * along)
     }
 
+    /// Whether a motion stays within the fitting room around the bottom all along.
+    fn fitting(&self, cell: &Cell, motion: &TraceEntry) -> bool {
+        let near = |point: Vec3| point.distance(self.bottom) <= self.fitting_m;
+        self.fitting_m > 0.0
+            && [motion.tool_before, motion.tool_after].iter().all(|pose| near(pose.position().to_vec()))
+            && motion.path.iter().all(|config| near(cell.robot.tool_pose_at(config).position().to_vec()))
+    }
+
     fn at_top(&self, point: Vec3) -> bool {
+        if self.open_above && point.z >= self.top.z {
+            return self.contains(point);
+        }
         point.distance(self.top) <= self.tolerance_m
     }
 }
@@ -60,28 +91,40 @@ enum Followed {
     NoMotion,
 }
 
-pub(super) fn safe_approach_retreat(cell: &Cell, distance_m: f64, tolerance_m: f64) -> ConditionOutcome {
+pub(super) fn safe_approach_retreat(cell: &Cell, rule: &Rule) -> ConditionOutcome {
     let trace = cell.trace();
+    let distance_m = rule.distance_m;
+    let line = match rule.up_to_z_m {
+        Some(z) => format!("vertically up to {z} m"),
+        None => format!("{distance_m} m straight above"),
+    };
     let mut problems = Vec::new();
     let mut unfinished = None;
     let mut first = None;
     let mut events = 0;
-    for (index, what, object, at) in handling_events(trace) {
+    for (index, what, object, at) in handling_events(trace).filter(|(_, what, ..)| rule.at.includes(what)) {
         events += 1;
-        let tube = Tube { bottom: at.position().to_vec(), top: at.raised(distance_m).position().to_vec(), tolerance_m };
+        let top_z = rule.up_to_z_m.map_or(at.z + distance_m, |z| z.max(at.z + distance_m));
+        let tube = Tube {
+            bottom: at.position().to_vec(),
+            top: Vec3::new(at.x, at.y, top_z),
+            tolerance_m: rule.tolerance_m,
+            fitting_m: if what == "release" { rule.fitting_m } else { 0.0 },
+            open_above: rule.up_to_z_m.is_some(),
+        };
         match follow(cell, trace, index, Way::Approach, &tube) {
             Followed::Safe => {}
             Followed::Off { adjacent, fault } => {
                 first = first.or(Some(fault));
                 problems.push(format!(
-                    "the {what} of {object} (action {index}) was approached from {}, not {distance_m} m straight above",
+                    "the {what} of {object} (action {index}) was approached from {}, not {line}",
                     relative(&trace[adjacent], &trace[adjacent].tool_before, &at)
                 ))
             }
             Followed::LeftBetween { motion, point } => {
                 first = first.or(Some(motion));
                 problems.push(format!(
-                    "the {what} of {object} (action {index}) was approached by {}, which strays {:.3} m off the line {distance_m} m straight above",
+                    "the {what} of {object} (action {index}) was approached by {}, which strays {:.3} m off the line {line}",
                     how(&trace[motion]),
                     tube.off_by(point)
                 ))
@@ -90,19 +133,22 @@ pub(super) fn safe_approach_retreat(cell: &Cell, distance_m: f64, tolerance_m: f
                 problems.push(format!("the {what} of {object} (action {index}) had no approach motion"))
             }
         }
+        if !rule.retreat {
+            continue;
+        }
         match follow(cell, trace, index, Way::Retreat, &tube) {
             Followed::Safe => {}
             Followed::Off { adjacent, fault } => {
                 first = first.or(Some(fault));
                 problems.push(format!(
-                    "after the {what} of {object} (action {index}) the tool left to {}, not {distance_m} m straight above",
+                    "after the {what} of {object} (action {index}) the tool left to {}, not {line}",
                     relative(&trace[adjacent], &trace[adjacent].tool_after, &at)
                 ))
             }
             Followed::LeftBetween { motion, point } => {
                 first = first.or(Some(motion));
                 problems.push(format!(
-                    "after the {what} of {object} (action {index}) the tool left by {}, which strays {:.3} m off the line {distance_m} m straight above",
+                    "after the {what} of {object} (action {index}) the tool left by {}, which strays {:.3} m off the line {line}",
                     how(&trace[motion]),
                     tube.off_by(point)
                 ))
@@ -114,14 +160,22 @@ pub(super) fn safe_approach_retreat(cell: &Cell, distance_m: f64, tolerance_m: f
     }
     // A grasp must end in a release, with its own approach and retreat: a piece still
     // held at the end had its placement, and that placement's retreat, skipped.
-    if let Some((index, "grasp", object, _)) = handling_events(trace).last() {
+    if let Some((index, "grasp", object, _)) = handling_events(trace).last()
+        && rule.at.includes("release")
+    {
         first = first.or(Some(index));
         problems.push(format!("{object} was grasped (action {index}) and never let go: its place was never left"));
     }
     match (problems.is_empty(), unfinished) {
         _ if events == 0 => ConditionOutcome::vacuous("nothing was grasped or released"),
         (true, None) => ConditionOutcome::met(format!(
-            "{events} grasps and releases, each approached and left {distance_m} m above"
+            "{events} {}, each {} {line}",
+            match rule.at {
+                HandlingEvents::Both => "grasps and releases",
+                HandlingEvents::Grasps => "grasps",
+                HandlingEvents::Places => "releases",
+            },
+            if rule.retreat { "approached and left" } else { "approached from" }
         )),
         (true, Some(unfinished)) => ConditionOutcome::not_reached(unfinished),
         (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first, trace),
@@ -138,7 +192,10 @@ pub(super) fn safe_approach_retreat(cell: &Cell, distance_m: f64, tolerance_m: f
 /// for an approach whose own motion is off the line, the motion before it; for a
 /// retreat, the motion that left the line.
 fn follow(cell: &Cell, trace: &[TraceEntry], event: usize, way: Way, tube: &Tube) -> Followed {
-    let mut motions = motions_from(trace, event, way);
+    let mut motions = motions_from(trace, event, way).peekable();
+    if way == Way::Approach {
+        while motions.next_if(|&i| tube.fitting(cell, &trace[i])).is_some() {}
+    }
     let Some(adjacent) = motions.next() else {
         return Followed::NoMotion;
     };

@@ -10,6 +10,7 @@ mod flight;
 mod grasping;
 mod motions;
 mod placement;
+mod posture;
 pub mod verdict;
 
 use crate::action::ActionErrorKind;
@@ -88,8 +89,16 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::PlacedInAssemblyOrder => placed_in_order(task, trace),
         ConditionCheck::NoRefusedActions => no_refusals(trace),
         ConditionCheck::NoCollisions => no_collisions(trace),
-        ConditionCheck::SafeApproachRetreat { distance_m, tolerance_m } => {
-            approach::safe_approach_retreat(cell, *distance_m, *tolerance_m)
+        ConditionCheck::SafeApproachRetreat { distance_m, tolerance_m, at, retreat, fitting_m, up_to_z_m } => {
+            let rule = approach::Rule {
+                distance_m: *distance_m,
+                tolerance_m: *tolerance_m,
+                at: *at,
+                retreat: *retreat,
+                fitting_m: *fitting_m,
+                up_to_z_m: *up_to_z_m,
+            };
+            approach::safe_approach_retreat(cell, &rule)
         }
         ConditionCheck::StructureStable { max_displacement_mm, max_rotation_deg } => {
             structure_stable(cell, *max_displacement_mm, *max_rotation_deg)
@@ -118,6 +127,7 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
             motions::tilted_insertion(trace, *plane_z_m, *min_tilt_deg)
         }
         ConditionCheck::PlacementMotions { modes } => motions::placement_motions(trace, modes),
+        ConditionCheck::ArmHomeBefore { actions } => posture::arm_home_before(cell, actions),
         ConditionCheck::GraspCheckedBeforeDriving => motions::grasp_checked_before_driving(trace),
     }
 }

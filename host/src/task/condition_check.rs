@@ -27,12 +27,23 @@ pub enum ConditionCheck {
     NoRefusedActions,
     /// No motion was refused for a collision of the robot, the held piece and the scene.
     NoCollisions,
-    /// Every grasp and every release is approached from, and left to, `distance_m`
-    /// straight above it, with straight-line moves.
+    /// Every grasp and every release (or only those `at` names) is approached from, and
+    /// left to (unless `retreat` is false), `distance_m` straight above it, or straight
+    /// up to the height `up_to_z_m` where that is higher. Small moves at a place before
+    /// its release (a fit-in's drawing-out), within `fitting_m` of it, belong to the
+    /// placement, not its approach.
     SafeApproachRetreat {
         distance_m: f64,
         #[serde(default = "default_waypoint_tolerance_m")]
         tolerance_m: f64,
+        #[serde(default)]
+        at: HandlingEvents,
+        #[serde(default = "default_true")]
+        retreat: bool,
+        #[serde(default)]
+        fitting_m: f64,
+        #[serde(default)]
+        up_to_z_m: Option<f64>,
     },
     /// The finished structure stands: no piece moves more than this while physics runs on.
     StructureStable {
@@ -101,6 +112,35 @@ pub enum ConditionCheck {
     PlacementMotions { modes: Vec<String> },
     /// Before the base drives with a piece, the grasp is checked with is_holding().
     GraspCheckedBeforeDriving,
+    /// Each call of these robot functions (navigate_to, wait_for_signal) starts with
+    /// the arm at its home joints: retracted, before the base drives or the person works.
+    ArmHomeBefore { actions: Vec<String> },
+}
+
+/// Which handling events a condition looks at.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+pub enum HandlingEvents {
+    /// Grasps and releases.
+    #[default]
+    Both,
+    Grasps,
+    Places,
+}
+
+impl HandlingEvents {
+    /// Whether an event of this kind ("grasp" or "release") is looked at.
+    pub fn includes(self, what: &str) -> bool {
+        match self {
+            HandlingEvents::Both => true,
+            HandlingEvents::Grasps => what == "grasp",
+            HandlingEvents::Places => what == "release",
+        }
+    }
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn default_settle_mm() -> f64 {
@@ -169,6 +209,12 @@ impl ConditionCheck {
             ConditionCheck::DrawingOut { min_m, max_m } if min_m > max_m => {
                 Err(("max_m".into(), format!("must be at least min_m ({min_m}), got {max_m}")))
             }
+            ConditionCheck::ArmHomeBefore { actions } => {
+                match actions.iter().position(|a| !crate::action::ROBOT_FUNCTIONS.contains(&a.as_str())) {
+                    Some(i) => Err((format!("actions[{i}]"), format!("`{}` is no robot function", actions[i]))),
+                    None => Ok(()),
+                }
+            }
             ConditionCheck::PlacementMotions { modes } => {
                 match modes.iter().position(|m| !MOTION_MODES.contains(&m.as_str())) {
                     Some(i) => Err((
@@ -193,8 +239,14 @@ impl ConditionCheck {
             ConditionCheck::PiecesOrientedAsTargets { angle_tolerance_deg } => {
                 vec![("angle_tolerance_deg", angle_tolerance_deg, Degrees(180.0))]
             }
-            ConditionCheck::SafeApproachRetreat { distance_m, tolerance_m } => {
-                vec![("distance_m", distance_m, Positive), ("tolerance_m", tolerance_m, NonNegative)]
+            ConditionCheck::SafeApproachRetreat { distance_m, tolerance_m, fitting_m, up_to_z_m, .. } => {
+                let mut numbers = vec![
+                    ("distance_m", distance_m, Positive),
+                    ("tolerance_m", tolerance_m, NonNegative),
+                    ("fitting_m", fitting_m, NonNegative),
+                ];
+                numbers.extend(up_to_z_m.map(|z| ("up_to_z_m", z, Coordinate)));
+                numbers
             }
             ConditionCheck::StructureStable { max_displacement_mm, max_rotation_deg } => vec![
                 ("max_displacement_mm", max_displacement_mm, NonNegative),
