@@ -192,7 +192,7 @@ impl Cell {
         let (outcome, value, duration_s, work_j, effect, path, contact) = match result {
             Ok(done) => (Ok(()), Ok(done.value), done.duration_s, done.work_j, done.effect, done.path, None),
             Err(error) => {
-                let (path, contact) = stopped.map(|s| (s.swept, s.contact)).unwrap_or_default();
+                let (path, contact) = stopped.map(|s| (s.swept, s.contact.map(|c| *c))).unwrap_or_default();
                 (Err(error.clone()), Err(error), 0.0, 0.0, None, path, contact)
             }
         };

@@ -25,7 +25,7 @@ use sweep::MotionBound;
 pub struct Refusal {
     pub error: ActionError,
     pub swept: Vec<Configuration>,
-    pub contact: Option<collision::Contact>,
+    pub contact: Option<Box<collision::Contact>>,
 }
 
 impl From<ActionError> for Refusal {
@@ -120,7 +120,7 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
                     contact.part, contact.obstacle, fraction, tool.x, tool.y, tool.z
                 ),
             );
-            return Err(Refusal { error, swept: swept_to(index, config), contact: Some(contact) });
+            return Err(Refusal { error, swept: swept_to(index, config), contact: Some(Box::new(contact)) });
         }
         margin = free.min(workspace_margin(tool.translation, world.workspace.as_ref()));
         if t >= 1.0 {
