@@ -24,5 +24,6 @@ mod python_tiers;
 mod replay;
 mod sandbox_limits;
 mod robot_bodies;
+mod task_rules;
 mod tasks;
 mod trusted_cache;
