@@ -1,11 +1,16 @@
 """Python values to the WIT records a robot function takes, and back.
 
-Poses are lists [X, Y, Z, Yaw, Pitch, Roll] (tuples accepted), positions [X, Y, Z].
-The rules and error texts mirror guests/python/src/convert.rs (the Monty tier), so a
-program gets the same message from either interpreter: bool is not a number, any int
-is a number (the host refuses one out of range), an integer argument must fit in 64
-bits, a float is an integer only if it has no fractional part.
+Poses are lists [X, Y, Z, Yaw, Pitch, Roll] (tuples and namedtuples accepted),
+positions [X, Y, Z]. The rules and error texts mirror guests/python/src/convert.rs (the
+Monty tier), so a program gets the same message from either interpreter: bool is not a
+number, any int is a number (the host refuses one out of range), an integer argument
+must fit in 64 bits, a float is an integer only if it has no fractional part, and a
+generator expression, or what map(), filter(), zip(), enumerate() and reversed()
+return, is taken as the list it gives (Monty evaluates those to lists); a set, a dict
+and its views, a string, a range and any other iterator are no sequence of numbers.
 """
+
+import types
 
 from wit_world.imports.types import Pose, Position
 
@@ -41,10 +46,39 @@ def as_number(value):
     return None
 
 
+# The iterators Monty evaluates to lists: a generator expression's, map(), filter(),
+# zip(), enumerate() and reversed() (of a list, a dict or another sequence).
+AS_LISTS = (
+    types.GeneratorType,
+    map,
+    filter,
+    zip,
+    enumerate,
+    reversed,
+    type(reversed([])),
+    type(reversed({})),
+    type(reversed({}.values())),
+    type(reversed({}.items())),
+)
+
+
+def sequence(value):
+    """The list or tuple `value` (a namedtuple, a tuple subclass, included), or the list
+    one of the AS_LISTS iterators gives; None for any other value (sets too: their order
+    is not the program's)."""
+    if isinstance(value, (list, tuple)):
+        return value
+    if isinstance(value, AS_LISTS):
+        return list(value)
+    return None
+
+
 def numbers(value, expected, what):
     """The numbers of a list or tuple of exactly `expected` ints or floats."""
-    if not isinstance(value, (list, tuple)):
+    items = sequence(value)
+    if items is None:
         raise ConvertError(f"{what} must be a list of {expected} numbers, got {type_name(value)}")
+    value = items
     if len(value) != expected:
         raise ConvertError(f"{what} must have {expected} numbers, got {len(value)} ({value!r})")
     result = []
@@ -105,16 +139,18 @@ def number(value, what):
 
 def number_list(value, what):
     """A list of numbers of any length (joint values)."""
-    if not isinstance(value, (list, tuple)):
+    items = sequence(value)
+    if items is None:
         raise ConvertError(f"{what} must be a list of numbers, got {type_name(value)}")
-    return numbers(value, len(value), what)
+    return numbers(items, len(items), what)
 
 
 def pose_list(value):
     """A list of poses (waypoints)."""
-    if not isinstance(value, (list, tuple)):
+    items = sequence(value)
+    if items is None:
         raise ConvertError(f"the waypoints must be a list of poses, got {type_name(value)}")
-    return [pose(item) for item in value]
+    return [pose(item) for item in items]
 
 
 def pose_to_python(p):

@@ -127,14 +127,19 @@ def make(run, name, wit_function, params, result):
     to_python = RESULT[result]
 
     def robot_function(*args, **kwargs):
-        run.before_host_call(caller_frame())
         values = bind(name, names, args, kwargs)
+        # Converted before the host hears of the call: a generator argument runs the
+        # program's code (robot calls too) here, where Monty ran it before the call.
+        refusal = None
         try:
             converted = [kind(value, f"argument '{param}'") for kind, value, param in zip(kinds, values, names)]
         except convert.ConvertError as error:
+            refusal = str(error)
+        run.before_host_call(caller_frame())
+        if refusal is not None:
             # Counted by the host as its own refusals are, then raised here.
-            console.refused_arguments(name, str(error))
-            refuse(run, name, wit_types.ActionError_InvalidArgument(str(error)))
+            console.refused_arguments(name, refusal)
+            refuse(run, name, wit_types.ActionError_InvalidArgument(refusal))
         try:
             returned = wit_function(*converted)
         except Err as err:

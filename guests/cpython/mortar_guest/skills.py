@@ -25,9 +25,8 @@ def to_value(value):
         return st.Value_Number(float(value))
     if isinstance(value, str):
         return st.Value_Text(convert.wit_text(value))
-    if isinstance(value, (list, tuple)):
-        return list_value(value)
-    return None
+    items = convert.sequence(value)
+    return None if items is None else list_value(items)
 
 
 def list_value(items):
@@ -39,7 +38,8 @@ def list_value(items):
         return st.Value_Texts([convert.wit_text(item) for item in items])
     lists = []
     for item in items:
-        if not isinstance(item, (list, tuple)):
+        item = convert.sequence(item)
+        if item is None:
             return None
         inner = [convert.as_number(number) for number in item]
         if None in inner:

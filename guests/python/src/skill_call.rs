@@ -48,7 +48,7 @@ impl Skills {
                         ExcType::TypeError,
                         Some(format!(
                             "{name}() argument '{param}': a skill takes None, bool, int, float, str, a list of numbers or of strings, or a list of number lists; got {}",
-                            value.py_repr()
+                            convert::repr(value.as_ref())
                         )),
                     )
                 })
