@@ -38,7 +38,7 @@ pub fn from_exception(exception: &MontyException, stage: Stage, filename: &str, 
     Failure {
         kind,
         message: explain(exception),
-        line: innermost_line(exception, filename),
+        line: refusal.as_ref().and_then(|refusal| refusal.line).or_else(|| innermost_line(exception, filename)),
         traceback: exception.to_string(),
         action_error: refusal.map(|refusal| refusal.error),
     }
@@ -53,7 +53,8 @@ pub fn from_exception(exception: &MontyException, stage: Stage, filename: &str, 
 ///   builtin Monty lacks (`input`, `super`, `callable`, ...), `AttributeError` for a
 ///   function Monty's own module or one of its types lacks ("module 'functools' has no
 ///   attribute 'wraps'", "type object 'datetime.datetime' has no attribute
-///   'fromtimestamp'"),
+///   'fromtimestamp'"), and `ImportError` for a name Monty's own module lacks
+///   (`from typing import NamedTuple`: "cannot import name 'NamedTuple' from 'typing'"),
 ///   Monty's `NotImplementedError` for an option it lacks ("dataclass() does not yet
 ///   support the slots option") or for a robot call from inside a builtin's callback
 ///   (`map(get_pick_position, names)`, a `sorted` key: "cannot suspend in this
@@ -80,6 +81,12 @@ fn is_unsupported(exception: &MontyException, stage: Stage, missing_modules: &[S
                 || of_monty_module(quoted_after(message, "type object ")))
                 && message.contains("' has no attribute '")
         }
+        (Stage::Run, ExcType::ImportError) => message
+            .strip_prefix("cannot import name '")
+            .and_then(|rest| rest.split_once("' from "))
+            .and_then(|(_, rest)| quoted_after(rest, ""))
+            .and_then(|module| module.split('.').next())
+            .is_some_and(|module| monty::builtin_module_names().contains(&module)),
         (Stage::Run, ExcType::NotImplementedError) => {
             message.contains("does not yet support")
                 || message.contains("is not yet supported")
@@ -112,10 +119,30 @@ fn innermost_line(exception: &MontyException, filename: &str) -> Option<u32> {
     line_in(true).or_else(|| line_in(false))
 }
 
+/// The exception's summary as CPython writes it, `str()` of the exception after its
+/// type. They differ for a KeyError: CPython's `str()` of one is the repr of its key
+/// (`KeyError: 'brick_14'`), Monty keeps the key as text, written without its quotes.
+/// A key that reads as a number, a tuple, None, True or False stays as it is (one of
+/// those is what it was, far more likely than a string that looks like one).
+fn summary(exception: &MontyException) -> String {
+    match (exception.exc_type(), exception.message()) {
+        (ExcType::KeyError, Some(key)) if !reads_as_other_than_text(key) => {
+            format!("KeyError: {}", monty_types::StringRepr(key))
+        }
+        _ => exception.summary(),
+    }
+}
+
+/// Whether `text` is how Python writes a number, a tuple, None, True or False.
+fn reads_as_other_than_text(text: &str) -> bool {
+    let number = text.parse::<f64>().is_ok() && text.chars().any(|c| c.is_ascii_digit());
+    number || matches!(text, "None" | "True" | "False") || (text.starts_with('(') && text.ends_with(')'))
+}
+
 /// The exception's summary, with a note where wasm32's limits explain it: a size
 /// that does not fit a 32-bit index is beyond what the sandbox's memory can hold.
 fn explain(exception: &MontyException) -> String {
-    let summary = exception.summary();
+    let summary = summary(exception);
     let oversized = exception.exc_type() == ExcType::OverflowError
         && exception.message().is_some_and(|m| m.contains("index-sized integer"));
     if oversized { format!("{summary} (the size asked for is beyond the sandbox's memory)") } else { summary }

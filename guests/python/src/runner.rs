@@ -35,6 +35,10 @@ pub struct Remembered {
 pub struct LastRefusal {
     pub summary: String,
     pub error: ActionError,
+    /// The script line of the refused call: the line the failure names if the refusal
+    /// escapes, as CPython names it (Monty's traceback of an exception that passed an
+    /// `except` clause of another type names a line of that clause instead).
+    pub line: Option<u32>,
 }
 
 /// Runs `source` to completion.
@@ -104,7 +108,8 @@ fn drive(
             }
             RunProgress::FunctionCall(call) => {
                 printer.flush();
-                if let Some(line) = lines.line_of(&call.position) {
+                let line = lines.line_of(&call.position);
+                if let Some(line) = line {
                     console::source_line(line);
                 }
                 let args: Vec<MontyObject> = call.args.args().map(|arg| arg.to_owned()).collect();
@@ -116,15 +121,18 @@ fn drive(
                         Err(exception) => ExtFunctionResult::Error(exception),
                     }
                 } else {
-                    robot_call(&call.function_name, &args, &kwargs, &mut remembered.last_refusal)
+                    robot_call(&call.function_name, &args, &kwargs, line, &mut remembered.last_refusal)
                 };
                 call.resume(result, PrintWriter::Callback(printer))
             }
             RunProgress::OsCall(call) => {
-                if let Some(line) = lines.line_of(&call.position) {
+                let line = lines.line_of(&call.position);
+                if let Some(line) = line {
                     console::source_line(line);
                 }
-                call.resume_with(PrintWriter::Callback(printer), |request| answer_os_call(request, &clock, remembered))
+                call.resume_with(PrintWriter::Callback(printer), |request| {
+                    answer_os_call(request, &clock, line, remembered)
+                })
             }
             RunProgress::ResolveFutures(pending) => {
                 // Every robot call is answered at once, so no future is ever pending.
@@ -154,7 +162,12 @@ fn os_policy() -> OsPolicy {
 /// stands still while simulated time passes; a refused one is a refusal like a robot
 /// call's), entropy from WASI random, imports of modules Monty lacks as not found, and
 /// everything else (files, environment, network) with PermissionError.
-fn answer_os_call(request: OsFunctionCall, clock: &ScriptClock, remembered: &mut Remembered) -> ExtFunctionResult {
+fn answer_os_call(
+    request: OsFunctionCall,
+    clock: &ScriptClock,
+    line: Option<u32>,
+    remembered: &mut Remembered,
+) -> ExtFunctionResult {
     let answer = match request {
         OsFunctionCall::Time(_) => Ok(MontyObject::float(clock.unix_seconds())),
         OsFunctionCall::DateToday => clock.today(),
@@ -164,7 +177,7 @@ fn answer_os_call(request: OsFunctionCall, clock: &ScriptClock, remembered: &mut
         | OsFunctionCall::AsyncSleep(delay)
         | OsFunctionCall::AsyncSystemSleep(delay) => console::sleep(delay.as_secs_f64())
             .map(|()| MontyObject::none())
-            .map_err(|error| refusal("time.sleep", error, &mut remembered.last_refusal)),
+            .map_err(|error| refusal("time.sleep", error, line, &mut remembered.last_refusal)),
         OsFunctionCall::Urandom(UrandomArgs { size }) => entropy(size),
         OsFunctionCall::Import(module) => {
             remembered.missing_modules.push(module.clone());
@@ -204,9 +217,14 @@ fn denied(request: &OsFunctionCall) -> MontyException {
 
 /// The exception the script sees for a refusal of `name`, remembered to be recognised
 /// if it escapes.
-fn refusal(name: &str, error: ActionError, last_refusal: &mut Option<LastRefusal>) -> MontyException {
+fn refusal(
+    name: &str,
+    error: ActionError,
+    line: Option<u32>,
+    last_refusal: &mut Option<LastRefusal>,
+) -> MontyException {
     let exception = api::exception_for(name, &error);
-    *last_refusal = Some(LastRefusal { summary: exception.summary(), error });
+    *last_refusal = Some(LastRefusal { summary: exception.summary(), error, line });
     exception
 }
 
@@ -216,12 +234,13 @@ fn robot_call(
     name: &str,
     args: &[MontyObject],
     kwargs: &[(MontyObject, MontyObject)],
+    line: Option<u32>,
     last_refusal: &mut Option<LastRefusal>,
 ) -> ExtFunctionResult {
     match api::call(name, args, kwargs) {
         Ok(value) => ExtFunctionResult::Return(value),
         Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
-        Err(CallError::Action(error)) => ExtFunctionResult::Error(refusal(name, error, last_refusal)),
+        Err(CallError::Action(error)) => ExtFunctionResult::Error(refusal(name, error, line, last_refusal)),
     }
 }
 
