@@ -200,3 +200,87 @@ except ValueError:
     assert_eq!(trace[3], serde_json::json!(["move_to", "refused"]), "{outcomes:#?}");
     assert_eq!(outcomes[0]["output"], "a set is refused\n");
 }
+
+/// One program of tests/corpus/both_interpreters: its first line names its task
+/// (`# Task: tasks/….toml`), its second the verdict it gets (`# Expect: met` or
+/// `# Expect: not met`).
+struct CorpusProgram {
+    name: String,
+    task: String,
+    expect_met: bool,
+    source: String,
+}
+
+fn both_interpreters_corpus() -> Vec<CorpusProgram> {
+    let dir = crate::common::root().join("tests/corpus/both_interpreters");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|entry| entry.path())
+        .filter(|path| path.extension().is_some_and(|e| e == "py"))
+        .collect();
+    paths.sort();
+    paths
+        .into_iter()
+        .map(|path| {
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let source = std::fs::read_to_string(&path).unwrap();
+            let mut header = source.lines();
+            let task = header.next().and_then(|line| line.strip_prefix("# Task: ")).map(str::to_owned);
+            let expect = header.next().and_then(|line| line.strip_prefix("# Expect: "));
+            let (Some(task), Some(expect @ ("met" | "not met"))) = (task, expect) else {
+                panic!("{name}: the first two lines must be `# Task: tasks/….toml` and `# Expect: met|not met`");
+            };
+            CorpusProgram { name, task, expect_met: expect == "met", source }
+        })
+        .collect()
+}
+
+/// What must not depend on the interpreter: the verdict, whether the program ran to its
+/// end, each condition's status, the errors (category, line, message) and the robot's
+/// actions (name, outcome, line). The output may differ where Python leaves it to the
+/// interpreter (the programs print nothing of that kind); the fuel always does.
+fn interpreter_independent(report: &Value) -> Value {
+    let conditions: Vec<Value> = report["conditions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|condition| serde_json::json!([condition["id"], condition["status"]]))
+        .collect();
+    let trace: Vec<Value> = report["trace"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|entry| serde_json::json!([entry["action"], entry["outcome"], entry["line"]]))
+        .collect();
+    serde_json::json!({
+        "met": report["met"],
+        "executable": report["executable"],
+        "conditions": conditions,
+        "errors": errors(report),
+        "trace": trace,
+    })
+}
+
+#[test]
+fn each_program_of_the_both_interpreters_corpus_gets_one_verdict_under_monty_and_cpython() {
+    // Sequences, sets, dicts and namedtuples used as LLMs use them in robot programs, the
+    // right way and the wrong ways (a dict, a set, a name, None, a bool or five numbers
+    // where a pose goes): Monty and CPython must agree on everything but the fuel.
+    let programs = both_interpreters_corpus();
+    assert!(programs.len() >= 20, "the corpus has {} programs", programs.len());
+    let mut met = 0;
+    for program in &programs {
+        let [monty, cpython] = INTERPRETERS.map(|python| {
+            let report = report_json(&run_in(python, &program.task, &program.source, Limits::default()));
+            let name = if python == PythonChoice::Monty { "monty" } else { "cpython" };
+            assert_eq!(report["interpreter"], name, "{}", program.name);
+            interpreter_independent(&without_timing(report))
+        });
+        assert_eq!(monty, cpython, "{}: Monty (left) and CPython (right) differ", program.name);
+        assert_eq!(monty["met"], program.expect_met, "{}: {monty:#}", program.name);
+        met += usize::from(program.expect_met);
+    }
+    // The corpus tests both verdicts.
+    assert!(met >= 5 && programs.len() - met >= 5, "{met} of {} programs met", programs.len());
+}
