@@ -69,6 +69,14 @@ pub const CONSTRUCTS: &[Probe] = &[
         feature: "global and nonlocal",
         code: "n = 0\n\ndef bump():\n    global n\n    n += 1\n\nbump()\nassert n == 1\n",
     },
+    Probe {
+        feature: "collections.namedtuple",
+        code: "from collections import namedtuple\nPose = namedtuple('Pose', 'x y z')\nassert Pose(1, 2, 3)._replace(z=0) == (1, 2, 0)\n",
+    },
+    Probe {
+        feature: "typing.NamedTuple",
+        code: "from typing import NamedTuple\nPose = NamedTuple('Pose', [('x', float), ('y', float)])\nassert Pose(1.0, 2.0).y == 2.0\n",
+    },
     Probe { feature: "star-unpacking", code: "x, y, *rest = [1, 2, 3, 4]\nassert [*rest, *[5]] == [3, 4, 5]\n" },
     Probe {
         feature: "try/except/else/finally",
@@ -151,6 +159,16 @@ pub fn recorded() -> Support {
 pub const UNORDERED: &str = "Iterating a set (or a frozenset) gives an order Monty and CPython do not share: \
                              sort it, or keep a list, where the order matters.";
 
+/// What else the README says of the two interpreters' differences: what the robot
+/// functions take from each, and where a report's line can differ.
+pub const README_NOTES: &str = "Monty evaluates a generator expression, and what `map()`, `filter()`, `zip()`, \
+                                `enumerate()` and `reversed()` return, to a list (CPython to an iterator, which \
+                                a second pass finds empty); a robot function takes each of them where it takes \
+                                a list, under both interpreters, and takes no set, dict, string, range or other \
+                                iterator under either. Under Monty an exception that passes an `except` clause \
+                                of another type is reported at a line of that clause, not where it was raised (a \
+                                refused robot call is reported at its own line under both).";
+
 /// The paragraph of the system prompt that says which Python is accepted.
 pub fn prompt_text(choice: PythonChoice) -> String {
     let support = recorded();
@@ -201,6 +219,6 @@ pub fn readme_section() -> String {
         support.cpython.python_version,
         lacks(&support.cpython.lacks_modules)
     ));
-    text.push_str(&format!("\n{UNORDERED}\n"));
+    text.push_str(&format!("\n{UNORDERED}\n\n{README_NOTES}\n"));
     text
 }
