@@ -284,3 +284,80 @@ fn each_program_of_the_both_interpreters_corpus_gets_one_verdict_under_monty_and
     // The corpus tests both verdicts.
     assert!(met >= 5 && programs.len() - met >= 5, "{met} of {} programs met", programs.len());
 }
+
+#[test]
+fn the_guest_converters_take_and_refuse_the_same_values_in_the_same_words_under_both_interpreters() {
+    // Each value where a pose, a position, a number, joints, waypoints, an order or a name
+    // goes: what each interpreter's converter says of it (or "ok" and the host's answer)
+    // must be the same, word for word. Monty makes lists of generator expressions and of
+    // what map(), zip(), enumerate() and reversed() return, so CPython takes those too.
+    let source = "\
+from collections import namedtuple
+P = namedtuple('P', 'x y z yaw pitch roll')
+p = get_pick_position('brick_1')
+up = [p[0], p[1], p[2] + 0.3, p[3], p[4], p[5]]
+def f():
+    pass
+values = [P(*up), [P(*p), 0, 0, 0, 0, 0], (v for v in up), map(float, up), reversed(up[::-1]),
+          zip(up, up), enumerate(up), (v for v in up[:5]), range(6), iter(up), {'x': 1}.values(),
+          {1.0, 2.0}, 'brick_1', None, [None] * 6, [True] * 6, [10**400] * 6, f, ValueError('x'),
+          [1, (1,), 'x', {1: (2,)}, 8.5, 1e100, -0.0]]
+for call, each in [(move_to, values), (navigate_to, [(1.0, 2.0), None]),
+                   (set_max_velocity_scaling_factor, [None, '0.5', P(*p), 10**400]),
+                   (plan_to_joints, [(0.0 for _ in range(6)), {'a': 0.0}]),
+                   (compute_cartesian_path, [(w for w in [up]), {tuple(up)}, [up, 'x']]),
+                   (get_pick_position, [b'brick_1', P(*p), None])]:
+    for value in each:
+        try:
+            call(value)
+            print('ok')
+        except Exception as error:
+            print(type(error).__name__, error)
+for order in [True, '1', (1,), 10**30]:
+    try:
+        get_place_position(order, 'brick_1')
+    except ValueError as error:
+        print(error)
+";
+    let [monty, cpython] = INTERPRETERS.map(|python| {
+        let report = report_in(python, source);
+        assert_eq!(report["executable"], true, "{python:?}: {report:#}");
+        (report["output"].as_str().unwrap().to_owned(), errors(&report))
+    });
+    assert_eq!(monty.0, cpython.0, "Monty (left) and CPython (right) say different things");
+    assert_eq!(monty.1, cpython.1, "Monty (left) and CPython (right) count different errors");
+    let said = &monty.0;
+    for words in [
+        "got 5 ([1.3, -0.4, 0.819998, -0.0, -0.0])",
+        "[0] must be a number, got P",
+        "must be a list of 6 numbers, got range",
+        "must be a list of 6 numbers, got list_iterator",
+        "must be a list of 6 numbers, got dict_values",
+        "must be a list of 6 numbers, got None",
+        "[0] must be a number, got None",
+        "X is inf",
+        "must be a list of 6 numbers, got function",
+        "must be a list of 6 numbers, got ValueError",
+        "got 7 ([1, (1,), 'x', {1: (2,)}, 8.5, 1e+100, -0.0])",
+        "argument 'factor' must be a number, got P",
+        "argument 'assembly_order' must be an integer, got (1,)",
+    ] {
+        assert!(said.contains(words), "{words:?} not in:\n{said}");
+    }
+    // A generator of the pose above the brick is that pose: the move is made.
+    assert!(said.lines().nth(2) == Some("ok"), "{said}");
+}
+
+#[test]
+fn typing_named_tuple_which_monty_lacks_runs_in_cpython_under_auto() {
+    let source = "from typing import NamedTuple\n\
+                  Pose = NamedTuple('Pose', [('x', float), ('y', float), ('z', float), \
+                  ('yaw', float), ('pitch', float), ('roll', float)])\n\
+                  check_gripper()\n\
+                  move_to(Pose(*get_pick_position('brick_1'))._replace(z=1.0))\n";
+    let report = report_in(PythonChoice::Auto, source);
+    assert_eq!(report["interpreter"], "cpython", "{report:#}");
+    let why = report["interpreter_fallback"].as_str().unwrap();
+    assert!(why.contains("(line 1)") && why.contains("cannot import name 'NamedTuple'"), "{why}");
+    assert_eq!(report["trace"][1]["outcome"], "ok", "{report:#}");
+}
