@@ -16,7 +16,9 @@ pub(super) struct Rule {
     pub distance_m: f64,
     pub tolerance_m: f64,
     pub at: HandlingEvents,
+    pub approach: bool,
     pub retreat: bool,
+    pub below: bool,
     pub fitting_m: f64,
     pub up_to_z_m: Option<f64>,
 }
@@ -96,6 +98,7 @@ pub(super) fn safe_approach_retreat(cell: &Cell, rule: &Rule) -> ConditionOutcom
     let distance_m = rule.distance_m;
     let line = match rule.up_to_z_m {
         Some(z) => format!("vertically up to {z} m"),
+        None if rule.below => format!("{distance_m} m straight below"),
         None => format!("{distance_m} m straight above"),
     };
     let mut problems = Vec::new();
@@ -104,15 +107,20 @@ pub(super) fn safe_approach_retreat(cell: &Cell, rule: &Rule) -> ConditionOutcom
     let mut events = 0;
     for (index, what, object, at) in handling_events(trace).filter(|(_, what, ..)| rule.at.includes(what)) {
         events += 1;
-        let top_z = rule.up_to_z_m.map_or(at.z + distance_m, |z| z.max(at.z + distance_m));
+        let top_z = match rule.up_to_z_m {
+            _ if rule.below => at.z - distance_m,
+            Some(z) => z.max(at.z + distance_m),
+            None => at.z + distance_m,
+        };
         let tube = Tube {
             bottom: at.position().to_vec(),
             top: Vec3::new(at.x, at.y, top_z),
             tolerance_m: rule.tolerance_m,
             fitting_m: if what == "release" { rule.fitting_m } else { 0.0 },
-            open_above: rule.up_to_z_m.is_some(),
+            open_above: rule.up_to_z_m.is_some() && !rule.below,
         };
-        match follow(cell, trace, index, Way::Approach, &tube) {
+        let approach = if rule.approach { follow(cell, trace, index, Way::Approach, &tube) } else { Followed::Safe };
+        match approach {
             Followed::Safe => {}
             Followed::Off { adjacent, fault } => {
                 first = first.or(Some(fault));
@@ -175,7 +183,11 @@ pub(super) fn safe_approach_retreat(cell: &Cell, rule: &Rule) -> ConditionOutcom
                 HandlingEvents::Grasps => "grasps",
                 HandlingEvents::Places => "releases",
             },
-            if rule.retreat { "approached and left" } else { "approached from" }
+            match (rule.approach, rule.retreat) {
+                (true, true) => "approached and left",
+                (true, false) => "approached from",
+                _ => "left to",
+            }
         )),
         (true, Some(unfinished)) => ConditionOutcome::not_reached(unfinished),
         (false, _) => ConditionOutcome::violated(summarize(&problems)).at(first, trace),

@@ -89,12 +89,23 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::PlacedInAssemblyOrder => placed_in_order(task, trace),
         ConditionCheck::NoRefusedActions => no_refusals(trace),
         ConditionCheck::NoCollisions => no_collisions(trace),
-        ConditionCheck::SafeApproachRetreat { distance_m, tolerance_m, at, retreat, fitting_m, up_to_z_m } => {
+        ConditionCheck::SafeApproachRetreat {
+            distance_m,
+            tolerance_m,
+            at,
+            approach,
+            retreat,
+            below,
+            fitting_m,
+            up_to_z_m,
+        } => {
             let rule = approach::Rule {
                 distance_m: *distance_m,
                 tolerance_m: *tolerance_m,
                 at: *at,
+                approach: *approach,
                 retreat: *retreat,
+                below: *below,
                 fitting_m: *fitting_m,
                 up_to_z_m: *up_to_z_m,
             };

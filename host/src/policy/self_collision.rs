@@ -9,6 +9,10 @@
 use super::collision::{self, Body, Clearance, Contact};
 use crate::robot::{Configuration, Robot};
 
+/// How many turns of the last joint, evenly spread over a full turn, the home pose is
+/// tried at (every 15°).
+const TURNS_AT_HOME: usize = 24;
+
 /// The pairs of the robot's bodies that may not touch, for one robot in one sweep.
 pub struct SelfPairs {
     /// How many bodies the robot has without a held piece.
@@ -19,17 +23,25 @@ pub struct SelfPairs {
 
 impl SelfPairs {
     /// The pairs for `robot`, from its bodies at its home joints (where `config`'s base
-    /// stands, the gripper open, holding nothing).
+    /// stands, the gripper open, holding nothing), the last joint turned through a full
+    /// turn: a tool spins on its flange, so what touches it at some turn at home (the
+    /// wrist's housing, modelled by the forearm's rounded end) is the robot's build.
     pub fn new(robot: &Robot, config: &Configuration) -> Self {
-        let home =
-            Configuration { joints: robot.description.arm.as_ref().map_or(config.joints, |arm| arm.home), ..*config };
-        let outlines = collision::robot_outlines(robot, &home, None, false);
-        let bodies: Vec<Body> = outlines.into_iter().map(Body::from).collect();
-        let own = bodies.len();
-        let mut touching_at_home = vec![false; own * own];
-        for i in 0..own {
-            for j in 0..own {
-                touching_at_home[i * own + j] = i != j && bodies[i].touches(&bodies[j]);
+        let home_joints = robot.description.arm.as_ref().map_or(config.joints, |arm| arm.home);
+        let mut own = 0;
+        let mut touching_at_home = Vec::new();
+        for turn in 0..TURNS_AT_HOME {
+            let mut joints = home_joints;
+            joints[5] += std::f64::consts::TAU * turn as f64 / TURNS_AT_HOME as f64;
+            let home = Configuration { joints, ..*config };
+            let bodies: Vec<Body> =
+                collision::robot_outlines(robot, &home, None, false).into_iter().map(Body::from).collect();
+            own = bodies.len();
+            touching_at_home.resize(own * own, false);
+            for i in 0..own {
+                for j in 0..own {
+                    touching_at_home[i * own + j] |= i != j && bodies[i].touches(&bodies[j]);
+                }
             }
         }
         Self { own, touching_at_home }

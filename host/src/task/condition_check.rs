@@ -27,8 +27,9 @@ pub enum ConditionCheck {
     NoRefusedActions,
     /// No motion was refused for a collision of the robot, the held piece and the scene.
     NoCollisions,
-    /// Every grasp and every release (or only those `at` names) is approached from, and
-    /// left to (unless `retreat` is false), `distance_m` straight above it, or straight
+    /// Every grasp and every release (or only those `at` names) is approached from
+    /// (unless `approach` is false), and left to (unless `retreat` is false),
+    /// `distance_m` straight above it (below it, where `below`), or straight
     /// up to the height `up_to_z_m` where that is higher. Small moves at a place before
     /// its release (a fit-in's drawing-out), within `fitting_m` of it, belong to the
     /// placement, not its approach.
@@ -39,7 +40,12 @@ pub enum ConditionCheck {
         #[serde(default)]
         at: HandlingEvents,
         #[serde(default = "default_true")]
+        approach: bool,
+        #[serde(default = "default_true")]
         retreat: bool,
+        /// The line goes down from the point, for work from below (a ceiling).
+        #[serde(default)]
+        below: bool,
         #[serde(default)]
         fitting_m: f64,
         #[serde(default)]
