@@ -44,7 +44,7 @@ fn the_reference_program_runs_by_default_and_exits_0() {
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let text = stdout(&output);
     assert!(text.contains("executable: yes"), "{text}");
-    assert!(text.contains("conditions: 5/5 met, recall 1.00"), "{text}");
+    assert!(text.contains("conditions: 6/6 met, recall 1.00"), "{text}");
 }
 
 #[test]

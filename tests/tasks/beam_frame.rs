@@ -22,15 +22,17 @@ fn the_reference_program_assembles_the_frame_meeting_every_condition() {
 }
 
 #[test]
-fn laying_every_beam_along_x_fails_the_yaw_of_the_short_sides() {
+fn laying_every_beam_along_x_swings_the_first_short_beam_through_the_robot_s_own_upper_arm() {
+    // Kept along X, the 1.45 m short beam is carried across the arm: the policy refuses
+    // the move as the robot hitting itself (before, it was laid and failed only its yaw).
     let report = report_of(&variant(
         "    place = get_place_position(step, name)\n",
         "    place = get_place_position(step, name)\n    place[3] = 0.0\n",
     ));
-    assert_eq!(report["executable"], true);
-    let detail = condition(&report, "yaw-matches-side")["detail"].as_str().unwrap();
-    assert!(detail.contains("short_beam_1 lies at yaw 0.0°, its side of the structure needs 90.0°"), "{detail}");
-    assert!(errors(&report).iter().any(|(c, _, m)| c == "wrong_parameter" && m.contains("yaw-matches-side")));
+    assert_eq!(report["executable"], false);
+    let errors = errors(&report);
+    assert!(errors[0].2.contains("the held short_beam_1 would hit the robot's own upper arm"), "{errors:?}");
+    assert!(crate::common::unmet(&report).contains(&"no-collision".to_owned()), "{:#}", report["conditions"]);
 }
 
 #[test]

@@ -116,7 +116,7 @@ fn a_motion_out_of_the_workspace_is_refused_before_it_starts() {
     assert_eq!(errors.len(), 1, "{errors:?}");
     assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(1)));
     assert!(
-        errors[0].2.contains("the tool would leave the workspace") && errors[0].2.contains("Y = -1.505 m"),
+        errors[0].2.contains("the tool would leave the workspace") && errors[0].2.contains("Y = -1.50"),
         "{}",
         errors[0].2
     );

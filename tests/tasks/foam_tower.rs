@@ -25,11 +25,13 @@ fn the_reference_program_builds_the_tower_meeting_every_condition() {
 #[test]
 fn carrying_bricks_too_low_over_the_tower_fails_the_carry_altitude() {
     let report = report_of(&variant("CARRY_ALTITUDE = 1.0 ", "CARRY_ALTITUDE = 0.7 "));
-    assert_eq!(unmet(&report), vec!["carry-altitude"]);
+    // Climbing only to 0.7 m, the drone also never climbs vertically up to where a
+    // carried brick clears the tower (the tool at 0.75 m).
+    assert_eq!(unmet(&report), vec!["carry-altitude", "vertical-at-pick-and-place"]);
     let detail = condition(&report, "carry-altitude")["detail"].as_str().unwrap();
     assert!(detail.contains("flew brick_1 across with its underside at 0.650 m, below 0.700 m"), "{detail}");
     let errors = errors(&report);
-    assert_eq!(errors.len(), 1);
+    assert_eq!(errors.len(), 2, "{errors:?}");
     assert_eq!(errors[0].0, "wrong_parameter");
 }
 

@@ -86,9 +86,11 @@ fn waiting_with_the_arm_over_the_stack_is_refused_as_a_collision_with_the_person
     let unmet = unmet(&report);
     assert!(unmet.contains(&"clear-of-person-zone".to_owned()), "{unmet:?}");
     assert!(detail(&report, "clear-of-person-zone").contains("inside the person's zone"));
-    // The refusal is the one error: the zone condition does not count it twice.
+    // The refusal is counted once: the zone condition does not count it twice; the
+    // arm-home condition, which waiting with the arm out breaks too, is its own error.
     let errors = errors(&report);
-    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    assert!(errors[1].2.starts_with("condition arm-home-before-driving-and-waiting not met"), "{errors:?}");
     assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(34)));
     assert!(
         errors[0].2.starts_with("wait_for_signal: collision: the forearm is inside the person's zone"),

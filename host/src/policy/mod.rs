@@ -44,8 +44,9 @@ pub fn check_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
 /// checked continuously: from each checked configuration the next is as far on as the
 /// robot's clearance there allows, and never farther than the skin, by the motion bound
 /// of sweep.rs; so nothing the robot or its load passes is missed between two checks,
-/// however thin. Two of the robot's own bodies each move by at most the bound, so they
-/// close in by at most twice it: half their clearance is what they allow. The bound
+/// however thin. Two of the robot's own bodies close in by at most the bound too: seen
+/// from the lower one, the higher moves only by the joints between them (and the base
+/// moves both alike), each adding at most its turn times its reach. The bound
 /// adds up along the planner's points, so a check far from everything reaches past
 /// several of them. Each check is charged to `work`. A refusal says where the motion was
 /// stopped.
@@ -67,7 +68,7 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     let own_pairs = self_collision::SelfPairs::new(robot, start);
     let mut own_clearance = collision::Clearance::default();
     let mut free_at = |bodies: &[collision::Body]| {
-        clearance.measure(bodies, &scene).min(own_pairs.clearance(&mut own_clearance, bodies) / 2.0)
+        clearance.measure(bodies, &scene).min(own_pairs.clearance(&mut own_clearance, bodies))
     };
     // The robot's bodies at the check, one list for the whole sweep.
     let mut bodies = Vec::with_capacity(12);

@@ -51,8 +51,16 @@ impl SelfPairs {
     /// last) are tested against each other: each pair once (i < j), not neighbours in
     /// the chain, not touching at home.
     pub fn tested(&self, bodies: &[Body], i: usize, j: usize) -> bool {
+        // The capsule model rounds the forearm off at the wrist's centre, where the real
+        // arm's wrist housing is: the effector, which turns and bends about that centre,
+        // is kept two links from it (the held piece, which reaches farther, is not).
+        let apart = if matches!(bodies[j].name, collision::BodyName::Plain(name) if collision::is_tool_part(name)) {
+            3
+        } else {
+            2
+        };
         i < j
-            && bodies[j].link.abs_diff(bodies[i].link) >= 2
+            && bodies[j].link.abs_diff(bodies[i].link) >= apart
             && !(j < self.own && self.touching_at_home[i * self.own + j])
     }
 
