@@ -27,11 +27,11 @@ for i in range(1, 10):
     move_to(at(pick, z=pick[2] + LIFT_OFF, dy=-PULL_OUT))
     move_to(at(pick, z=CARRY_Z, dy=-PULL_OUT))
 
-    # Drive under the grid; tilt the tile below its opening, push it up through, level
-    # it above the runners and lower it onto them.
+    # Drive under the grid and swing the tile under its opening (in joint space: a straight
+    # line passes within 1 cm of the forearm); tilt, push up, level and lower it.
     navigate_to(get_area_position(f"grid_station_{i}"))
     place = get_place_position(i, name)
-    move_to(at(place, z=CARRY_Z))
+    move_joints(at(place, z=CARRY_Z))
     move_to(at(place, z=CARRY_Z, tilt=TILT))
     move_to(at(place, z=LEVEL_Z, tilt=TILT))
     move_to(at(place, z=LEVEL_Z))

@@ -95,7 +95,11 @@ fn angle_in(detail: &str, slab: &str) -> f64 {
 fn a_slab_let_go_short_of_the_corbel_falls_and_is_not_vertical() {
     // slab_2's slide stops 4 cm short: let go in front of the corbel, it drops to the
     // floor and leans against it. slab_4 then drops onto the corbel in its place, upright.
-    let source = variant("    slide_to(place)\n", "    slide_to(shifted(place, -0.04 if i == 2 else 0.0, 0))\n");
+    // Every lift starts 6 cm out, so that slab_2's 2 cm is still a slide (from 5 cm out it
+    // would travel 1 cm, the least a slide must, to within rounding).
+    let source = variant("IN_FRONT = 0.05\n", "IN_FRONT = 0.06\n")
+        .replace("    slide_to(place)\n", "    slide_to(shifted(place, -0.04 if i == 2 else 0.0, 0))\n");
+    assert!(source.contains("-0.04 if i == 2"), "{source}");
     let report = report_of(&source);
     assert_eq!(report["executable"], true);
     // Dropped, it also fails the release height.
