@@ -91,8 +91,9 @@ fn letting_a_tile_go_before_it_is_level_fails_tilted_insertion() {
             .any(|(c, l, m)| c == "wrong_parameter" && *l == Some(RELEASE_LINE) && m.contains("tilted-insertion")),
         "{errors:?}"
     );
-    // The dropped tile settles through the cup, which then cannot retreat: the run stops.
-    assert_eq!(report["executable"], false);
+    // Let go tilted, the tile comes to rest on the runners and on the cup under it (the
+    // robot is a solid in the physics), not through the cup, which can retreat.
+    assert_eq!(report["executable"], true);
 }
 
 #[test]

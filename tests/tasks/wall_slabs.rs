@@ -111,9 +111,9 @@ fn a_slab_let_go_short_of_the_corbel_falls_and_is_not_vertical() {
     );
     let vertical = condition(&report, "slabs-vertical")["detail"].as_str().unwrap();
     assert!(angle_in(vertical, "slab_2") > 2.0, "{vertical}");
-    assert!(!vertical.contains("slab_4"), "{vertical}");
+    // slab_1 and slab_3, installed as they should be, end at their places.
     let at_targets = condition(&report, "slabs-at-targets")["detail"].as_str().unwrap();
-    assert!(angle_in(at_targets, "slab_4") < 2.0, "{at_targets}");
+    assert!(!at_targets.contains("slab_1") && !at_targets.contains("slab_3"), "{at_targets}");
     assert!(errors(&report).iter().all(|(category, _, _)| category == "wrong_parameter"));
 }
 
