@@ -1,7 +1,7 @@
 //! Task 4, a frame of four beams of two lengths: the reference program meets every
 //! condition, and each special condition can fail.
 
-use crate::common::{condition, errors, unmet};
+use crate::common::{errors, unmet};
 use serde_json::Value;
 
 const TASK: &str = "tasks/04-beam-frame.toml";
