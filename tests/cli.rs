@@ -214,6 +214,64 @@ fn check_passes_the_shipped_tasks_and_explains_what_is_wrong_with_a_broken_one()
 }
 
 #[test]
+fn check_finds_what_blocks_the_scene_before_any_program_runs() {
+    // Task 1 with one slip each: what `mortar check` says about it, and only that.
+    let brick_wall = std::fs::read_to_string(crate::common::root().join("tasks/01-brick-wall.toml")).unwrap().replace(
+        "../robots/abb-irb6700-235-265.toml",
+        &crate::common::root().join("robots/abb-irb6700-235-265.toml").display().to_string(),
+    );
+    let obstacle = |name: &str, center: &str| {
+        format!("\n[[obstacles]]\nname = \"{name}\"\ncenter = {center}\nsize = [0.2, 0.2, 0.2]\n")
+    };
+    let target_1 = "pose = [1.3, 0.9, 0.52, 0.0, 0.0, 0.0]";
+    let cases: Vec<(String, Vec<&str>)> = vec![
+        // A lamp where the wrist is at home (the tool at [1.5, 0, 1.665]), also in the way
+        // of brick_4's approach.
+        (
+            format!("{brick_wall}{}", obstacle("lamp", "[1.5, 0.0, 1.8]")),
+            vec![
+                "robot: at home, the robot's wrist would be inside lamp",
+                "object brick_4: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked: the robot's forearm would be inside lamp",
+            ],
+        ),
+        // A box 0.3 m above brick_1, where its approach begins.
+        (
+            format!("{brick_wall}{}", obstacle("crate", "[1.15, -0.35, 0.95]")),
+            vec![
+                "object brick_1: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked: the robot's wrist would be inside crate",
+            ],
+        ),
+        (
+            brick_wall.replacen("pose = [1.5, 0.9, 0.52, 0.0, 0.0, 0.0]", "pose = [1.35, 0.9, 0.52, 0.0, 0.0, 0.0]", 1),
+            vec!["target 1 (brick_1) and target 2 (brick_2): overlap"],
+        ),
+        (
+            brick_wall.replacen(target_1, "pose = [1.3, 0.9, 0.45, 0.0, 0.0, 0.0]", 1),
+            vec!["target 1 (brick_1): lies inside assembly_area table"],
+        ),
+        (
+            brick_wall.replacen(target_1, "pose = [1.3, 0.9, 0.6, 0.0, 0.0, 0.0]", 1),
+            vec!["target 1 (brick_1): floats: nothing holds it up (its underside at 0.500 m"],
+        ),
+        (
+            brick_wall.replacen("size = [0.2, 0.2, 0.2]", "size = [0.2, 0.3, 0.2]", 1),
+            vec!["material brick: is 0.3 m wide between the jaws (its size's Y), but the gripper opens only 0.28 m"],
+        ),
+    ];
+    let dir = scratch("check-scene");
+    for (text, expected) in cases {
+        let output = mortar(&["check", &write(&dir, "task.toml", &text)]);
+        let report = stdout(&output);
+        assert_eq!(output.status.code(), Some(1), "{report}");
+        let found: Vec<&str> = report.lines().skip(1).map(str::trim).collect();
+        assert_eq!(found.len(), expected.len(), "{report}");
+        for (line, start) in found.iter().zip(&expected) {
+            assert!(line.starts_with(start), "{line:?} is not {start:?}:\n{report}");
+        }
+    }
+}
+
+#[test]
 fn the_suite_runs_every_reference_program_and_all_meet_their_task() {
     let output = mortar(&["suite", &crate::common::root().join("tasks").display().to_string()]);
     assert_eq!(output.status.code(), Some(0), "{}{}", stdout(&output), stderr(&output));

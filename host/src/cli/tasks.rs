@@ -170,7 +170,8 @@ pub fn check(args: &CheckArgs) -> ExitCode {
         );
         return ExitCode::SUCCESS;
     }
-    println!("{}: {} problems", args.task.display(), findings.len());
+    let noun = if findings.len() == 1 { "problem" } else { "problems" };
+    println!("{}: {} {noun}", args.task.display(), findings.len());
     for finding in &findings {
         println!("  {}: {}", finding.subject, finding.problem);
     }

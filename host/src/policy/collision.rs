@@ -151,6 +151,11 @@ impl<'a> Body<'a> {
     }
 }
 
+/// The fixed scene alone: the floor, the tables and the obstacles.
+pub fn fixtures(world: &World) -> Vec<Body<'_>> {
+    world.fixtures.iter().map(|f| Body::cuboid(&f.name, f.pose, f.half_extents)).collect()
+}
+
 /// The fixed scene and every piece but the held one.
 pub fn scene(world: &World) -> Vec<Body<'_>> {
     let held = world.held_index();

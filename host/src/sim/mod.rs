@@ -25,7 +25,7 @@ pub fn boxes_overlap(a: &Transform, a_half: Vec3, b: &Transform, b_half: Vec3) -
 }
 
 /// The world-frame bounds (lowest and highest corner) of a box.
-fn box_bounds(pose: &Transform, half: Vec3) -> (Vec3, Vec3) {
+pub fn box_bounds(pose: &Transform, half: Vec3) -> (Vec3, Vec3) {
     let mut low = Vec3::splat(f64::INFINITY);
     let mut high = Vec3::splat(f64::NEG_INFINITY);
     for corner in 0..8 {

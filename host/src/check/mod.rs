@@ -1,19 +1,27 @@
-//! `mortar check`: what a task file needs beyond parsing to be solvable: every piece
-//! and every target within the robot's reach, with its approach, the right effector for each
-//! material, pieces that rest on a table inside their area, and no two pieces in the
-//! same place.
+//! `mortar check`: what a task file needs beyond parsing to be solvable, before any
+//! program runs: every piece and every target within the robot's reach, with its
+//! approach, and that approach and the home pose clear of the scene (reach.rs); the
+//! right effector for each material, and a gripper that opens wide enough; pieces that
+//! rest where the file puts them, and no two in the same place; targets that neither
+//! overlap, nor lie inside a table or an obstacle, nor float (targets.rs).
 
-use crate::geometry::{Pose, Vec3};
-use crate::task::ConditionCheck;
+mod reach;
+mod targets;
+
 use std::collections::HashSet;
 
-use crate::robot::{Robot, RobotType};
+use crate::geometry::Pose;
+use crate::robot::{EffectorKind, Robot, RobotType};
 use crate::sim::{Piece, World, boxes_overlap};
-use crate::task::Task;
+use crate::task::{ConditionCheck, Task};
+use reach::Reach;
 
 /// How far back from a grasp pose the tool must also reach when the task sets no safe
 /// distance of its own (a short approach), metres.
 const DEFAULT_APPROACH_M: f64 = 0.1;
+/// How much wider than a piece a gripper must open to close on it, metres: the jaws'
+/// skin on each side.
+const JAW_ROOM_M: f64 = 2.0 * crate::policy::collision::SKIN_M;
 /// How far a piece may float above or sink into its support and still rest on it, metres.
 const REST_TOLERANCE_M: f64 = 0.002;
 
@@ -32,11 +40,20 @@ pub fn check(task: &Task) -> Vec<Finding> {
     let mut findings = Vec::new();
     let mut add = |subject: String, problem: String| findings.push(Finding { subject, problem });
 
+    let tool = &robot.description.tool;
     for material in &task.file.materials {
         if material.held_by != robot.effector() {
             add(
                 format!("material {}", material.kind),
                 format!("is held by a {:?} but {} carries a {:?}", material.held_by, robot.name(), robot.effector()),
+            );
+        } else if tool.kind == EffectorKind::Gripper && material.size[1] + JAW_ROOM_M > tool.opening_width_m {
+            add(
+                format!("material {}", material.kind),
+                format!(
+                    "is {} m wide between the jaws (its size's Y), but the gripper opens only {} m",
+                    material.size[1], tool.opening_width_m
+                ),
             );
         }
     }
@@ -57,7 +74,11 @@ pub fn check(task: &Task) -> Vec<Finding> {
             _ => None,
         })
         .unwrap_or(DEFAULT_APPROACH_M);
-    let unreachable = |pose: &Pose| unreachable(&robot, &stations, pose, approach_m);
+    let reach = Reach::new(&robot, &stations, &world, approach_m);
+    if let Some(problem) = reach.home_in_collision() {
+        add("robot".into(), format!("at home, {problem}"));
+    }
+    let unreachable = |pose: &Pose| reach.problem(pose);
     // The person of a collaborative task places some pieces; the robot never handles them.
     let by_person: HashSet<&str> = task
         .file
@@ -94,32 +115,13 @@ pub fn check(task: &Task) -> Vec<Finding> {
             }
         }
     }
+    for finding in targets::problems(task, &world) {
+        add(finding.subject, finding.problem);
+    }
     findings
 }
 
 /// Whether two pieces share more than a touching face (1 mm).
 fn overlap(a: &Piece, b: &Piece) -> bool {
     boxes_overlap(&a.pose.transform(), a.half_extents(), &b.pose.transform(), b.half_extents())
-}
-
-/// Why the tool cannot reach `pose` and its approach point, if it cannot: a
-/// mobile manipulator may reach it from any of the `stations` its base can stand at.
-fn unreachable(robot: &Robot, stations: &[[f64; 2]], pose: &Pose, approach_m: f64) -> Option<String> {
-    // The approach point lies back along the tool's axis: above a piece held from above,
-    // below one held from below.
-    let back = pose.transform() * Vec3::new(0.0, 0.0, approach_m);
-    let approach = Pose { x: back.x, y: back.y, z: back.z, ..*pose };
-    let where_ = format!(" ({approach_m} m back from it along the tool)");
-    [(*pose, String::new()), (approach, where_)].into_iter().find_map(|(point, where_)| {
-        if robot.robot_type() != RobotType::MobileManipulator {
-            return robot.can_reach(&point).err().map(|e| format!("{}{where_}", e.message));
-        }
-        let mut standing = robot.clone();
-        let reached = stations.iter().any(|[x, y]| {
-            standing.base.x = *x;
-            standing.base.y = *y;
-            standing.can_reach(&point).is_ok()
-        });
-        (!reached).then(|| format!("no floor area puts it within the arm's reach{where_}"))
-    })
 }
