@@ -208,8 +208,10 @@ fn check_passes_the_shipped_tasks_and_explains_what_is_wrong_with_a_broken_one()
     let output = mortar(&["check", &write(&dir, "task.toml", &text)]);
     assert_eq!(output.status.code(), Some(1), "{}", stdout(&output));
     let report = stdout(&output);
-    assert!(report.contains("2 problems"), "{report}");
+    assert!(report.contains("3 problems"), "{report}");
     assert!(report.contains("target 12 (brick_12): cannot be placed"), "{report}");
+    // Moved 2 m off the wall, the top brick has nothing under it either.
+    assert!(report.contains("target 12 (brick_12): floats"), "{report}");
     assert!(report.contains("object brick_12: does not rest where the file puts it"), "{report}");
 }
 
@@ -249,9 +251,10 @@ fn check_finds_what_blocks_the_scene_before_any_program_runs() {
             brick_wall.replacen(target_1, "pose = [1.3, 0.9, 0.45, 0.0, 0.0, 0.0]", 1),
             vec!["target 1 (brick_1): lies inside assembly_area table"],
         ),
+        // The wall's top brick 0.1 m above the course it lies on.
         (
-            brick_wall.replacen(target_1, "pose = [1.3, 0.9, 0.6, 0.0, 0.0, 0.0]", 1),
-            vec!["target 1 (brick_1): floats: nothing holds it up (its underside at 0.500 m"],
+            brick_wall.replacen("pose = [1.9, 0.9, 0.92, 0.0, 0.0, 0.0]", "pose = [1.9, 0.9, 1.02, 0.0, 0.0, 0.0]", 1),
+            vec!["target 12 (brick_12): floats: nothing holds it up (its underside at 0.920 m"],
         ),
         (
             brick_wall.replacen("size = [0.2, 0.2, 0.2]", "size = [0.2, 0.3, 0.2]", 1),
