@@ -2,7 +2,7 @@
 //! that check it (or marks it `scene (no rule)`): a rule the table does not map, a row
 //! whose sentence the description no longer has, or an id that is no condition of the
 //! task fails here, naming the task and the sentence. A rule (or part of one) that no
-//! condition checks is written `NOT CHECKED: …` in its row; the ignored test below fails
+//! condition checks is written `NOT CHECKED: …` in its row; the last test below fails
 //! while any is left.
 
 use std::collections::BTreeMap;
@@ -190,11 +190,9 @@ fn every_sentence_of_every_task_is_mapped_to_the_conditions_that_check_it() {
     assert!(problems.is_empty(), "docs/task-rules.md is out of step with the tasks:\n{}", problems.join("\n"));
 }
 
-/// Fails while a row of docs/task-rules.md says a rule is NOT CHECKED: the rules a task
-/// states that no condition checks yet, listed by task and sentence (issue 27). Run it
-/// with `--ignored` once the missing conditions are added, then drop the `ignore`.
+/// Fails while a row of docs/task-rules.md says a rule is NOT CHECKED: a rule a task
+/// states that no condition checks, listed by task and sentence.
 #[test]
-#[ignore = "rules the tasks state that no condition checks yet (issue 27): see docs/task-rules.md, NOT CHECKED"]
 fn no_rule_of_any_task_is_left_unchecked() {
     let unchecked: Vec<String> = table()
         .iter()

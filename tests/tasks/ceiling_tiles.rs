@@ -64,11 +64,15 @@ fn a_tilt_that_just_clears_the_runners_but_is_under_25_degrees_fails_tilted_inse
     // 24°: 0.554 m wide, so it passes without collision, but the task asks for 25°.
     let report = report_of(&variant("TILT = math.radians(30)", "TILT = math.radians(24)"));
     assert_eq!(report["executable"], true, "{:#}", report["errors"]);
-    assert_eq!(unmet(&report), vec!["tilted-insertion"], "{:#}", report["conditions"]);
+    // The roll the description states is checked twice: where the tile crosses the
+    // grid plane, and at the end of the roll and of the push up (the insertion steps).
+    assert_eq!(unmet(&report), vec!["tilted-insertion", "insertion-steps"], "{:#}", report["conditions"]);
     let detail = condition(&report, "tilted-insertion")["detail"].as_str().unwrap();
     assert!(detail.contains("tile_1 went up through the grid plane tilted only 24.0°"), "{detail}");
+    let steps = condition(&report, "insertion-steps")["detail"].as_str().unwrap();
+    assert!(steps.contains("ended tilted by 24.0°, under 25°"), "{steps}");
     let errors = errors(&report);
-    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!(errors.len(), 2, "{errors:?}");
     assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_parameter", Some(RELEASE_LINE)), "{errors:?}");
 }
 

@@ -102,10 +102,11 @@ fn a_slab_let_go_short_of_the_corbel_falls_and_is_not_vertical() {
     assert!(source.contains("-0.04 if i == 2"), "{source}");
     let report = report_of(&source);
     assert_eq!(report["executable"], true);
-    // Dropped, it also fails the release height.
+    // Dropped, it also fails the release height; its slide, and every free move 6 cm
+    // out, not the 5 cm the task states, fail the installation steps.
     assert_eq!(
         unmet(&report),
-        vec!["slabs-at-targets", "slabs-vertical", "release-height"],
+        vec!["slabs-at-targets", "slabs-vertical", "release-height", "installation-steps"],
         "{:#}",
         report["conditions"]
     );
@@ -121,7 +122,8 @@ fn a_slab_let_go_short_of_the_corbel_falls_and_is_not_vertical() {
 fn slides_that_stop_a_centimetre_short_leave_the_slabs_vertical_but_off_their_places() {
     let report = report_of(&variant("    slide_to(place)\n", "    slide_to(shifted(place, -0.01, 0))\n"));
     assert_eq!(report["executable"], true);
-    assert_eq!(unmet(&report), vec!["slabs-at-targets"], "{:#}", report["conditions"]);
+    // The slide ends short of the place, as the installation steps see too.
+    assert_eq!(unmet(&report), vec!["slabs-at-targets", "installation-steps"], "{:#}", report["conditions"]);
     let detail = condition(&report, "slabs-at-targets")["detail"].as_str().unwrap();
     assert!(detail.contains("slab_1 is 10.0 mm"), "{detail}");
     assert!(angle_in(detail, "slab_1") < 2.0, "{detail}");

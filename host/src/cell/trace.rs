@@ -102,6 +102,12 @@ impl TraceEntry {
         matches!(self.action, Action::MoveTo(_) | Action::SlideTo(_) | Action::LiftTo(_) | Action::FlyTo(_))
             || matches!(self.effect, Some(Effect::Executed { cartesian: true }))
     }
+
+    /// Whether this motion is one straight line between its ends (a Cartesian path run by
+    /// `execute()` is straight segments, whose corners may lie anywhere).
+    pub fn is_one_straight_line(&self) -> bool {
+        self.is_straight() && !matches!(self.effect, Some(Effect::Executed { .. }))
+    }
 }
 
 /// The trace entry as the report shows it.

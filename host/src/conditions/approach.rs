@@ -268,7 +268,7 @@ fn keeps_to(cell: &Cell, motion: &TraceEntry, tube: &Tube) -> Kept {
     if !ends.iter().all(|pose| tube.contains(pose.position().to_vec())) {
         return Kept::EndsOff;
     }
-    if motion.is_straight() && !matches!(motion.effect, Some(Effect::Executed { .. })) {
+    if motion.is_one_straight_line() {
         return Kept::Inside;
     }
     let tool_at = |config| cell.robot.tool_pose_at(config).position().to_vec();

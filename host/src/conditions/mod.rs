@@ -11,6 +11,8 @@ mod grasping;
 mod motions;
 mod placement;
 mod posture;
+mod stations;
+mod steps;
 pub mod verdict;
 
 use crate::action::ActionErrorKind;
@@ -139,6 +141,15 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         }
         ConditionCheck::PlacementMotions { modes } => motions::placement_motions(trace, modes),
         ConditionCheck::ArmHomeBefore { actions } => posture::arm_home_before(cell, actions),
+        ConditionCheck::CarryingPoseBefore { actions, ahead_m, z_m } => {
+            posture::carrying_pose_before(cell, actions, *ahead_m, *z_m)
+        }
+        ConditionCheck::HandledFromAreas { grasps_at, places_at } => {
+            stations::handled_from_areas(cell, grasps_at, places_at)
+        }
+        ConditionCheck::MotionSteps { after, steps, tolerance_m } => {
+            steps::motion_steps(cell, *after, steps, *tolerance_m)
+        }
         ConditionCheck::GraspCheckedBeforeDriving => motions::grasp_checked_before_driving(trace),
     }
 }

@@ -1,7 +1,9 @@
 //! The arm's posture before an action: retracted (at its home joints) before the base
-//! drives, or before the robot waits while a person works beside it.
+//! drives, or before the robot waits while a person works beside it; or at a carrying
+//! pose the task states (the tool ahead of the base at a height, pointing along X).
 
 use crate::cell::Cell;
+use crate::geometry::Vec3;
 
 use super::{ConditionOutcome, over_events};
 
@@ -36,4 +38,38 @@ pub(super) fn arm_home_before(cell: &Cell, actions: &[String]) -> ConditionOutco
     }
     let met = format!("the arm was at home before each of {seen} calls");
     over_events(seen, &format!("no call of {}", actions.join(" or ")), met, &problems, first, trace)
+}
+
+/// How far from the stated carrying pose the tool may be, metres, and its axis from
+/// the stated direction, degrees.
+const POSE_TOLERANCE_M: f64 = 0.01;
+const AXIS_TOLERANCE_DEG: f64 = 2.0;
+
+/// Every call of one of `actions` made holding a piece finds the tool `ahead_m` ahead of
+/// the base's centre (along X, the base's heading) at the height `z_m`, its axis
+/// pointing along +X.
+pub(super) fn carrying_pose_before(cell: &Cell, actions: &[String], ahead_m: f64, z_m: f64) -> ConditionOutcome {
+    let trace = cell.trace();
+    let (mut seen, mut problems, mut first) = (0, Vec::new(), None);
+    for (index, entry) in trace.iter().enumerate() {
+        let before = index.checked_sub(1).map_or(&cell.start().robot, |i| &trace[i].robot_after);
+        if !actions.iter().any(|name| name == entry.action.name()) || before.held.is_none() {
+            continue;
+        }
+        seen += 1;
+        let tool = cell.robot.tool_transform_at(&before.config);
+        let base = before.config.base;
+        let want = Vec3::new(base.x + ahead_m, base.y, z_m);
+        let off = tool.translation.distance(want);
+        let axis = (tool.rotation * Vec3::Z).angle_between(Vec3::X).to_degrees();
+        if off > POSE_TOLERANCE_M || axis > AXIS_TOLERANCE_DEG {
+            first = first.or(Some(index));
+            problems.push(format!(
+                "{} (action {index}) began with the tool {off:.3} m from the carrying pose and its axis {axis:.0}° from +X",
+                entry.action.name()
+            ));
+        }
+    }
+    let met = format!("the arm was at the carrying pose before each of {seen} calls made holding a piece");
+    over_events(seen, &format!("no call of {} holding a piece", actions.join(" or ")), met, &problems, first, trace)
 }

@@ -121,6 +121,39 @@ pub enum ConditionCheck {
     /// Each call of these robot functions (navigate_to, wait_for_signal) starts with
     /// the arm at its home joints: retracted, before the base drives or the person works.
     ArmHomeBefore { actions: Vec<String> },
+    /// Each call of these robot functions made holding a piece starts with the tool
+    /// `ahead_m` ahead of the base's centre, `z_m` high, pointing along +X (a carrying
+    /// pose).
+    CarryingPoseBefore { actions: Vec<String>, ahead_m: f64, z_m: f64 },
+    /// Each grasp is made with the base at a floor area whose name starts with
+    /// `grasps_at`, each release at one whose name starts with `places_at`.
+    HandledFromAreas { grasps_at: String, places_at: String },
+    /// The motions right after each grasp (`after` = "grasps") or right before each
+    /// release (`after` = "places") make these steps, in order.
+    MotionSteps {
+        after: HandlingEvents,
+        steps: Vec<MotionStep>,
+        #[serde(default = "default_waypoint_tolerance_m")]
+        tolerance_m: f64,
+    },
+}
+
+/// One motion a task states: where it ends, from the grasp or release point (world
+/// axes; `end_z_m`, where given, is the height instead), whether it is one straight
+/// line, and how the tool ends turned from its handling pose.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionStep {
+    #[serde(default)]
+    pub end_offset_m: [f64; 3],
+    #[serde(default)]
+    pub end_z_m: Option<f64>,
+    #[serde(default)]
+    pub straight: bool,
+    #[serde(default)]
+    pub level: bool,
+    #[serde(default)]
+    pub min_tilt_deg: Option<f64>,
 }
 
 /// Which handling events a condition looks at.
@@ -215,7 +248,7 @@ impl ConditionCheck {
             ConditionCheck::DrawingOut { min_m, max_m } if min_m > max_m => {
                 Err(("max_m".into(), format!("must be at least min_m ({min_m}), got {max_m}")))
             }
-            ConditionCheck::ArmHomeBefore { actions } => {
+            ConditionCheck::ArmHomeBefore { actions } | ConditionCheck::CarryingPoseBefore { actions, .. } => {
                 match actions.iter().position(|a| !crate::action::ROBOT_FUNCTIONS.contains(&a.as_str())) {
                     Some(i) => Err((format!("actions[{i}]"), format!("`{}` is no robot function", actions[i]))),
                     None => Ok(()),
@@ -269,6 +302,18 @@ impl ConditionCheck {
             ConditionCheck::CarryAltitude { clearance_m } => vec![("clearance_m", clearance_m, NonNegative)],
             ConditionCheck::SupportedOnRelease { max_settle_mm } => vec![("max_settle_mm", max_settle_mm, NonNegative)],
             ConditionCheck::ReleaseHeight { max_gap_mm } => vec![("max_gap_mm", max_gap_mm, NonNegative)],
+            ConditionCheck::CarryingPoseBefore { ahead_m, z_m, .. } => {
+                vec![("ahead_m", ahead_m, Coordinate), ("z_m", z_m, Coordinate)]
+            }
+            ConditionCheck::MotionSteps { ref steps, tolerance_m, .. } => {
+                let mut numbers = vec![("tolerance_m", tolerance_m, NonNegative)];
+                for step in steps {
+                    numbers.extend(step.end_offset_m.map(|v| ("steps.end_offset_m", v, Coordinate)));
+                    numbers.extend(step.end_z_m.map(|z| ("steps.end_z_m", z, Coordinate)));
+                    numbers.extend(step.min_tilt_deg.map(|d| ("steps.min_tilt_deg", d, Degrees(180.0))));
+                }
+                numbers
+            }
             ConditionCheck::TiltedInsertion { plane_z_m, min_tilt_deg } => {
                 vec![("plane_z_m", plane_z_m, Coordinate), ("min_tilt_deg", min_tilt_deg, Degrees(90.0))]
             }

@@ -4,7 +4,7 @@
 mod condition_check;
 mod schema;
 
-pub use condition_check::{ConditionCheck, HandlingEvents};
+pub use condition_check::{ConditionCheck, HandlingEvents, MotionStep};
 pub use schema::{
     Area, Collaboration, Condition, ConditionCategory, Material, ObjectSpec, Obstacle, PersonStep, Target, TaskFile,
     Workspace,

@@ -280,6 +280,16 @@ impl TaskFile {
                     format!("`{name}` is not an area listed in [[areas]]"),
                 ));
             }
+            if let ConditionCheck::HandledFromAreas { grasps_at, places_at } = &condition.check {
+                for (field, prefix) in [("grasps_at", grasps_at), ("places_at", places_at)] {
+                    if !self.areas.iter().any(|area| area.name.starts_with(prefix.as_str())) {
+                        return Err((
+                            format!("conditions[{i}].check.{field}"),
+                            format!("no area listed in [[areas]] has a name starting with `{prefix}`"),
+                        ));
+                    }
+                }
+            }
         }
         Ok(())
     }
