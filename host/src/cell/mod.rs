@@ -727,7 +727,11 @@ impl Cell {
     fn release(&mut self) -> Done {
         self.robot_into_physics();
         let effect = match self.world.release() {
-            Some((object, settled_m)) => Effect::Released { object, settled_mm: settled_m * 1000.0 },
+            Some(released) => Effect::Released {
+                object: released.object,
+                settled_mm: released.settled_m * 1000.0,
+                gap_mm: released.gap_m * 1000.0,
+            },
             None => Effect::Opened,
         };
         Done { effect: Some(effect), ..Done::took(self.actuation_time()) }

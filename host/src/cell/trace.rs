@@ -18,10 +18,13 @@ pub enum Effect {
         object: String,
     },
     /// The piece was let go; `settled_mm` is how far it moved while the world settled
-    /// (it fell, slid or tipped if that is more than a fraction of a millimetre).
+    /// (it fell, slid or tipped if that is more than a fraction of a millimetre), and
+    /// `gap_mm` how far its underside was above what holds it up, the robot aside (a
+    /// piece let go onto the cup under it rests there only until the cup moves away).
     Released {
         object: String,
         settled_mm: f64,
+        gap_mm: f64,
     },
     Opened,
     /// The person did their step `step` (1-based), placing these pieces.

@@ -145,11 +145,17 @@ pub fn release_height(trace: &[TraceEntry], max_gap_mm: f64) -> ConditionOutcome
 pub fn moved_after_release(trace: &[TraceEntry], max_mm: f64, why: &str) -> Option<ConditionOutcome> {
     let (mut problems, mut first, mut releases) = (Vec::new(), None, 0);
     for (index, entry) in trace.iter().enumerate() {
-        if let Some(Effect::Released { object, settled_mm }) = &entry.effect {
+        if let Some(Effect::Released { object, settled_mm, gap_mm }) = &entry.effect {
             releases += 1;
             if *settled_mm > max_mm {
                 first = first.or(Some(index));
                 problems.push(format!("{object} moved {settled_mm:.1} mm after it was let go (action {index}): {why}"));
+            } else if *gap_mm > max_mm {
+                // It rests on the robot (a cup under it), which will move away.
+                first = first.or(Some(index));
+                problems.push(format!(
+                    "{object} was let go {gap_mm:.1} mm above what holds it up, resting on the robot (action {index}): {why}"
+                ));
             }
         }
     }

@@ -37,6 +37,39 @@ pub fn box_bounds(pose: &Transform, half: Vec3) -> (Vec3, Vec3) {
     (low, high)
 }
 
+/// How far a piece set down may press into what holds it up and still rest on it,
+/// metres: more than the safety policy's skin lets anything sink.
+const SINK_ALLOWANCE_M: f64 = 0.005;
+
+/// A piece let go: its name, how far it moved while the world settled, and how far its
+/// underside was above what holds it up, metres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Released {
+    pub object: String,
+    pub settled_m: f64,
+    pub gap_m: f64,
+}
+
+/// The highest top among `boxes` (name, bounds) under the rectangle of half extents
+/// `half` around `(x, y)` and below `below_z`: its height and name (the floor at 0 when
+/// none is).
+fn surface_below_of<'a>(
+    boxes: impl Iterator<Item = (&'a str, (Vec3, Vec3))>,
+    x: f64,
+    y: f64,
+    half: [f64; 2],
+    below_z: f64,
+) -> (f64, String) {
+    let mut best = (0.0, FLOOR.to_owned());
+    for (name, (low, high)) in boxes {
+        let overlaps = low.x < x + half[0] && high.x > x - half[0] && low.y < y + half[1] && high.y > y - half[1];
+        if overlaps && high.z < below_z && high.z > best.0 {
+            best = (high.z, name.to_owned());
+        }
+    }
+    best
+}
+
 /// Thickness of the floor slab under z = 0, metres.
 const FLOOR_THICKNESS_M: f64 = 0.1;
 /// Longest a release may take to settle, simulated seconds.
@@ -253,13 +286,28 @@ impl World {
 
     /// The tool lets go: the piece falls and the world settles. Returns its name and
     /// how far it moved while settling, metres (a supported piece barely moves).
-    pub fn release(&mut self) -> Option<(String, f64)> {
-        let held = self.held.take()?;
+    pub fn release(&mut self) -> Option<Released> {
+        let held = self.held?;
+        let gap_m = self.gap_under(held.index);
+        self.held = None;
         let before = self.pieces[held.index].pose.position();
         self.physics.release(self.pieces[held.index].body);
         self.settle();
         let piece = &self.pieces[held.index];
-        Some((piece.name.clone(), piece.pose.position().distance(&before)))
+        Some(Released { object: piece.name.clone(), settled_m: piece.pose.position().distance(&before), gap_m })
+    }
+
+    /// How far the underside of piece `index` is above the highest floor, fixture or
+    /// other piece under it (the robot is no support), metres; 0 where it sinks into one.
+    /// What counts as under it tops out [`SINK_ALLOWANCE_M`] above its underside.
+    fn gap_under(&self, index: usize) -> f64 {
+        let piece = &self.pieces[index];
+        let (low, high) = box_bounds(&piece.pose.transform(), piece.half_extents());
+        let centre = (low + high) / 2.0;
+        let half = [(high.x - low.x) / 2.0, (high.y - low.y) / 2.0];
+        let others = self.solid_boxes_but(index);
+        let (top, _) = surface_below_of(others, centre.x, centre.y, half, low.z + SINK_ALLOWANCE_M);
+        (low.z - top).max(0.0)
     }
 
     /// Another piece (not the held one) that overlaps piece `index` put at `pose` by more
@@ -287,13 +335,18 @@ impl World {
     /// Every fixture and every piece but the held one, with its world-frame bounds
     /// (lowest and highest corner).
     pub fn solid_boxes(&self) -> impl Iterator<Item = (&str, (Vec3, Vec3))> {
+        self.solid_boxes_but(usize::MAX)
+    }
+
+    /// [`solid_boxes`](Self::solid_boxes) without piece `except` either.
+    fn solid_boxes_but(&self, except: usize) -> impl Iterator<Item = (&str, (Vec3, Vec3))> {
         let held = self.held_index();
         let fixtures = self.fixtures.iter().map(|f| (f.name.as_str(), box_bounds(&f.pose, f.half_extents)));
         let pieces = self
             .pieces
             .iter()
             .enumerate()
-            .filter(move |(i, _)| Some(*i) != held)
+            .filter(move |(i, _)| Some(*i) != held && *i != except)
             .map(|(_, p)| (p.name.as_str(), box_bounds(&p.pose.transform(), p.half_extents())));
         fixtures.chain(pieces)
     }
@@ -301,14 +354,7 @@ impl World {
     /// The highest surface under the rectangle of half extents `half` around `(x, y)`:
     /// its height and what it is (the floor at 0 when nothing stands there).
     pub fn surface_below(&self, x: f64, y: f64, half: [f64; 2], below_z: f64) -> (f64, String) {
-        let mut best = (0.0, FLOOR.to_owned());
-        for (name, (low, high)) in self.solid_boxes() {
-            let overlaps = low.x < x + half[0] && high.x > x - half[0] && low.y < y + half[1] && high.y > y - half[1];
-            if overlaps && high.z < below_z && high.z > best.0 {
-                best = (high.z, name.to_owned());
-            }
-        }
-        best
+        surface_below_of(self.solid_boxes(), x, y, half, below_z)
     }
 
     /// Runs physics until everything rests; updates the pieces' poses.
