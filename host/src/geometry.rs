@@ -107,7 +107,7 @@ impl Position {
 }
 
 /// Vector, rotation and rigid-transform types (glam, as rapier and parry use them).
-pub use rapier3d_f64::glamx::{DMat3 as Mat3, DQuat as Quat, DVec3 as Vec3, EulerRot};
+pub use rapier3d_f64::glamx::{DMat3 as Mat3, DQuat as Quat, DVec2 as Vec2, DVec3 as Vec3, EulerRot};
 pub use rapier3d_f64::math::Pose as Transform;
 
 /// A solid's shape and size: the robot's bodies, as the safety policy tests them and

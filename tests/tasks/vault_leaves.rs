@@ -59,3 +59,24 @@ fn building_one_side_before_the_other_fails_the_alternation() {
     let detail = condition(&report, "alternating-sides")["detail"].as_str().unwrap();
     assert!(detail.contains("brick_3 followed brick_1 on the same side (front)"), "{detail}");
 }
+
+#[test]
+fn a_drawing_out_made_as_one_cartesian_path_out_and_back_counts() {
+    // Out 3 cm and back in one execute(): its two ends are the place, its corner is the
+    // drawing-out.
+    let report = report_of(&variant(
+        "    move_to(shifted(place, away, 0))\n    move_to(place)\n",
+        "    compute_cartesian_path([shifted(place, away, 0), place])\n    execute()\n",
+    ));
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+}
+
+#[test]
+fn a_drawing_out_along_the_leaf_is_aside_not_away() {
+    let report = report_of(&variant(
+        "    move_to(shifted(place, away, 0))\n",
+        "    move_to([place[0] + away, place[1], place[2], place[3], place[4], place[5]])\n",
+    ));
+    let detail = condition(&report, "drawing-out")["detail"].as_str().unwrap();
+    assert!(detail.contains("drawn out aside, not straight away from the other leaf (90°"), "{detail}");
+}

@@ -2,15 +2,27 @@
 //! sides.
 
 use super::{ConditionOutcome, handling_events, over_events, summarize};
+use crate::cell::Cell;
 use crate::cell::trace::{Effect, TraceEntry};
+use crate::geometry::Vec3;
 use crate::task::TaskFile;
 
 /// Distance below which two tool positions count as the same point, metres.
 const SAME_POINT_M: f64 = 0.002;
+/// How far above or below the place, and how far aside, a motion may go and still be
+/// one at the place (a fit-in's), metres.
+const AT_PLACE_HEIGHT_M: f64 = 0.01;
+const AT_PLACE_M: f64 = 0.5;
+/// How far from straight away from the other leaf a drawing-out may point, degrees.
+const AWAY_TOLERANCE_DEG: f64 = 30.0;
 
-/// Before each release: a motion to the place, a horizontal motion of `min_m`..`max_m`
-/// away from it, and a motion back to it.
-pub fn drawing_out(task: &TaskFile, trace: &[TraceEntry], min_m: f64, max_m: f64) -> ConditionOutcome {
+/// Before each release: the tool arrives at the place, is drawn out `min_m`..`max_m`
+/// horizontally, straight away from the other leaf where the targets have sides, and
+/// pushed back in. Judged on where the tool went, not on how the motions were cut: the
+/// motions at the place before the release (those that stay near its height) are followed through every configuration they swept, so a drawing-out
+/// made as one Cartesian path out and back counts as one made of two moves.
+pub fn drawing_out(task: &TaskFile, cell: &Cell, min_m: f64, max_m: f64) -> ConditionOutcome {
+    let trace = cell.trace();
     let mut problems = Vec::new();
     let mut first = None;
     let mut fits = 0;
@@ -19,30 +31,53 @@ pub fn drawing_out(task: &TaskFile, trace: &[TraceEntry], min_m: f64, max_m: f64
             continue;
         }
         fits += 1;
-        let motions: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).take(3).collect();
-        let [back_in, out, to_place] = motions[..] else {
+        let place = at.position().to_vec();
+        // Motions at the place keep near its height; the arrival comes from above.
+        let near =
+            |p: &Vec3| (p.z - place.z).abs() <= AT_PLACE_HEIGHT_M && (*p - place).truncate().length() <= AT_PLACE_M;
+        let points_of = |entry: &TraceEntry| -> Vec<Vec3> {
+            let mut points = vec![entry.tool_before.position().to_vec(), entry.tool_after.position().to_vec()];
+            if !entry.is_one_straight_line() {
+                points.extend(entry.path.iter().map(|c| cell.robot.tool_pose_at(c).position().to_vec()));
+            }
+            points
+        };
+        // The motions at the place, nearest the release first, and the arrival before them.
+        let motions: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).collect();
+        let at_place = motions.iter().take_while(|e| points_of(e).iter().all(near)).count();
+        let arrived =
+            motions.get(at_place).is_some_and(|e| e.tool_after.position().to_vec().distance(place) <= SAME_POINT_M);
+        let points: Vec<Vec3> = motions[..at_place].iter().flat_map(|e| points_of(e)).collect();
+        let out = points.iter().copied().max_by(|a, b| a.distance(place).total_cmp(&b.distance(place)));
+        let Some(out) = out.filter(|_| arrived && at_place > 0) else {
             first = first.or(Some(index));
-            problems.push(format!("{object} (action {index}) was released without a drawing-out movement"));
+            problems
+                .push(format!("{object} (action {index}) was released without a drawing-out movement at its place"));
             continue;
         };
-        let out_point = out.tool_after;
-        let horizontal = ((out_point.x - at.x).powi(2) + (out_point.y - at.y).powi(2)).sqrt();
-        let level = (out_point.z - at.z).abs() <= SAME_POINT_M;
-        let returns = back_in.tool_after.position().distance(&at.position()) <= SAME_POINT_M
-            && to_place.tool_after.position().distance(&at.position()) <= SAME_POINT_M;
-        if !(returns && level && (min_m..=max_m).contains(&horizontal)) {
+        let sideways = (out - place).truncate();
+        let level = points.iter().all(|p| (p.z - place.z).abs() <= SAME_POINT_M);
+        if !(level && (min_m..=max_m).contains(&sideways.length())) {
             first = first.or(Some(index));
             problems.push(format!(
-                "{object} (action {index}) was not drawn out {min_m}–{max_m} m and pushed back in at its place before release (the moves before it went {horizontal:.3} m sideways)"
+                "{object} (action {index}) was not drawn out {min_m}–{max_m} m level and pushed back in at its place before release (it went {:.3} m sideways{})",
+                sideways.length(),
+                if level { "" } else { ", not level" }
             ));
-        } else if let Some(other) = other_leaf_centre(task, object)
-            && (out_point.x - at.x) * (at.x - other[0]) + (out_point.y - at.y) * (at.y - other[1]) <= 0.0
-        {
-            // Drawn out towards the other leaf is into the cavity, not out of the wall.
-            first = first.or(Some(index));
-            problems.push(format!(
-                "{object} (action {index}) was drawn out towards the other leaf, into the cavity, not away from it"
-            ));
+        } else if let Some((own, other)) = leaf_centres(task, object) {
+            let away = crate::geometry::Vec2::new(own[0] - other[0], own[1] - other[1]);
+            let angle = sideways.angle_to(away).abs().to_degrees();
+            if angle > AWAY_TOLERANCE_DEG {
+                first = first.or(Some(index));
+                let towards = if angle > 90.0 + AWAY_TOLERANCE_DEG {
+                    "towards the other leaf, into the cavity"
+                } else {
+                    "aside, not straight away from the other leaf"
+                };
+                problems.push(format!(
+                    "{object} (action {index}) was drawn out {towards} ({angle:.0}° from straight away from it)"
+                ));
+            }
         }
     }
     over_events(
@@ -55,17 +90,23 @@ pub fn drawing_out(task: &TaskFile, trace: &[TraceEntry], min_m: f64, max_m: f64
     )
 }
 
-/// The X and Y of the middle of the targets on the other side than `object`'s, where
-/// the task gives its targets sides (a vault's two leaves).
-fn other_leaf_centre(task: &TaskFile, object: &str) -> Option<[f64; 2]> {
+/// The X and Y of the middle of the targets on `object`'s own side and of those on the
+/// other side, where the task gives its targets sides (a vault's two leaves): from the
+/// other to its own is straight away from the other leaf.
+fn leaf_centres(task: &TaskFile, object: &str) -> Option<([f64; 2], [f64; 2])> {
     let side = task.targets.iter().find(|t| t.object == object)?.side.as_deref()?;
-    let others: Vec<&[f64; 6]> =
-        task.targets.iter().filter(|t| t.side.as_deref().is_some_and(|s| s != side)).map(|t| &t.pose).collect();
-    if others.is_empty() {
-        return None;
-    }
-    let count = others.len() as f64;
-    Some([others.iter().map(|p| p[0]).sum::<f64>() / count, others.iter().map(|p| p[1]).sum::<f64>() / count])
+    let centre = |same: bool| {
+        let poses: Vec<&[f64; 6]> = task
+            .targets
+            .iter()
+            .filter(|t| t.side.as_deref().is_some_and(|s| (s == side) == same))
+            .map(|t| &t.pose)
+            .collect();
+        let count = poses.len() as f64;
+        (count > 0.0)
+            .then(|| [poses.iter().map(|p| p[0]).sum::<f64>() / count, poses.iter().map(|p| p[1]).sum::<f64>() / count])
+    };
+    Some((centre(true)?, centre(false)?))
 }
 
 /// Consecutive releases go to targets of different sides.

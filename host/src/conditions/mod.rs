@@ -120,7 +120,7 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
             placement::released_only_at_targets(task, cell, *tolerance_mm)
         }
         ConditionCheck::GraspOnArrival => grasping::grasp_on_arrival(task, cell),
-        ConditionCheck::DrawingOut { min_m, max_m } => fitting::drawing_out(task, trace, *min_m, *max_m),
+        ConditionCheck::DrawingOut { min_m, max_m } => fitting::drawing_out(task, cell, *min_m, *max_m),
         ConditionCheck::AlternatingSides => fitting::alternating_sides(task, trace),
         ConditionCheck::TargetYaw { tolerance_deg } => placement::target_yaw(task, cell, *tolerance_deg),
         ConditionCheck::JointGaps { gap_mm, tolerance_mm } => placement::joint_gaps(task, cell, *gap_mm, *tolerance_mm),
