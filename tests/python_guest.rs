@@ -85,8 +85,8 @@ fn keyword_arguments_bind_by_the_paper_parameter_names() {
         assert_eq!(report["output"], "[1.5, 0.9, 0.52]\n", "{python:?}");
         let report = report_in(python, "get_place_position(1, 'brick_1', colour='red')\n");
         let errors = errors(&report);
-        assert_eq!(errors[0].0, "runtime", "{python:?}");
-        assert!(errors[0].2.contains("unexpected keyword argument 'colour'"), "{python:?}: {}", errors[0].2);
+        assert_eq!(errors[0].0, "wrong_parameter", "{python:?}");
+        assert!(errors[0].2.contains("got 2 positional and the keyword colour"), "{python:?}: {}", errors[0].2);
     }
 }
 

@@ -168,6 +168,89 @@ for pose in ['brick_1', [1.0, 2.0, 3.0, 0.0, 0.0], [float('nan')] * 6]:
 }
 
 #[test]
+fn calls_that_do_not_bind_are_counted_as_refused_arguments_with_their_line_under_both_interpreters() {
+    // The task 0 reference program with an unknown keyword and an argument too many,
+    // each caught: the robot did all it was asked, but the calls are counted as refused
+    // arguments, as a value the converters refuse is, and the task is not met.
+    let source = format!(
+        "{}\
+try:
+    move_to(pose=[1.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+except TypeError:
+    pass
+try:
+    go_home(1.0)
+except TypeError:
+    pass
+",
+        crate::common::reference_of("tasks/00-pick-and-place.toml")
+    );
+    let first = u64::try_from(source.lines().position(|line| line.contains("pose=")).unwrap() + 1).unwrap();
+    for python in INTERPRETERS {
+        let report = report_in(python, &source);
+        assert_eq!(report["met"], false, "{python:?}: {report:#}");
+        assert_eq!(crate::common::unmet(&report), ["no-refusals"], "{python:?}: {report:#}");
+        assert_eq!(
+            errors(&report),
+            [
+                (
+                    "wrong_parameter".to_owned(),
+                    Some(first),
+                    "move_to: invalid argument: move_to() takes 1 argument (object_position: a pose), got 0 positional and the keyword pose".to_owned()
+                ),
+                (
+                    "wrong_parameter".to_owned(),
+                    Some(first + 4),
+                    "go_home: invalid argument: go_home() takes no arguments, got 1 positional".to_owned()
+                ),
+            ],
+            "{python:?}: {report:#}"
+        );
+    }
+    // Skill-free: too many, too few, an unknown keyword and one given twice, each caught
+    // as the TypeError Python raises, with the same words under both interpreters; a
+    // keyword the function takes still binds.
+    let source = "\
+calls = [
+    lambda: move_to([1.3, -0.4, 1.2, 0, 0, 0], [1.3, -0.4, 1.2, 0, 0, 0]),
+    lambda: get_place_position(1),
+    lambda: check_gripper(force=True),
+    lambda: move_to([1.3, -0.4, 1.2, 0, 0, 0], object_position=[1.3, -0.4, 1.2, 0, 0, 0]),
+]
+for call in calls:
+    try:
+        call()
+    except TypeError as error:
+        print(error)
+print(get_place_position(object_name='brick_1', assembly_order=1)[:3])
+";
+    let expected_output = "\
+move_to() takes 1 argument (object_position: a pose), got 2 positional
+get_place_position() takes 2 arguments (assembly_order: an integer, object_name: a string), got 1 positional
+check_gripper() takes no arguments, got 0 positional and the keyword force
+move_to() takes 1 argument (object_position: a pose), got 1 positional and the keyword object_position
+[1.5, 0.9, 0.52]
+";
+    let lines = [2, 3, 4, 5];
+    for python in INTERPRETERS {
+        let report = report_in(python, source);
+        assert_eq!(report["output"], expected_output, "{python:?}: {report:#}");
+        let refused: Vec<(String, Option<u64>)> = errors(&report)
+            .into_iter()
+            .filter(|(_, _, message)| message.contains("invalid argument"))
+            .map(|(category, line, _)| (category, line))
+            .collect();
+        let expected: Vec<(String, Option<u64>)> =
+            lines.iter().map(|&line| ("wrong_parameter".to_owned(), Some(line))).collect();
+        assert_eq!(refused, expected, "{python:?}: {report:#}");
+        let trace = report["trace"].as_array().unwrap();
+        assert!(trace.iter().take(4).all(|entry| entry["outcome"] == "refused"), "{python:?}: {trace:#?}");
+        assert_eq!(trace[4]["outcome"], "ok", "{python:?}: {trace:#?}");
+        assert!(crate::common::unmet(&report).contains(&"no-refusals".to_owned()), "{python:?}: {report:#}");
+    }
+}
+
+#[test]
 fn a_namedtuple_pose_and_a_set_of_numbers_get_the_same_answer_from_both_interpreters() {
     // A namedtuple is a tuple in both; a set is no pose in either (its order is not the
     // program's).

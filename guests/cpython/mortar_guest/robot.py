@@ -2,7 +2,8 @@
 to the WIT imports. The table mirrors FUNCTIONS in guests/python/src/api.rs.
 
 A robot function binds its arguments as Python would (positional or by parameter
-name), converts them to WIT values, tells the host the calling line, calls the
+name; a call that does not bind is told to the host as a refused argument and raised
+as a TypeError), converts them to WIT values, tells the host the calling line, calls the
 import and converts the result back. A refusal (the import's `action-error`) is
 raised as the Python exception `exception_for` picks.
 """
@@ -24,6 +25,22 @@ ARGUMENT = {
     "numbers": lambda value, what: convert.number_list(value, what),
     "poses": lambda value, what: convert.pose_list(value),
 }
+
+# What a parameter of each kind takes, for the message of a call that does not bind.
+TAKES = {
+    "name": "a string",
+    "order": "an integer",
+    "pose": "a pose",
+    "position": "a position",
+    "number": "a number",
+    "numbers": "a list of numbers",
+    "poses": "a list of poses",
+}
+
+# The most keywords, and the most bytes of each, the message of a call that does not
+# bind names: it stays under the 256 bytes the host keeps of a refusal.
+SHOWN_KEYWORDS = 3
+SHOWN_KEYWORD_BYTES = 32
 
 # Result kinds: what the import returns, as the script sees it.
 RESULT = {
@@ -104,6 +121,40 @@ def bind(function, params, args, kwargs):
 _MISSING = object()
 
 
+def unbound(function, params, args, kwargs):
+    """The message of a call whose arguments do not bind to the robot function's
+    `params` ((parameter, kind) pairs), in the words of the Monty tier's api.rs
+    (`unbound`): what the function takes and what the call gave, e.g. "move_to() takes
+    1 argument (object_position: a pose), got 0 positional and the keyword pose"."""
+    if params:
+        listed = ", ".join(f"{param}: {TAKES[kind]}" for param, kind in params)
+        plural = "" if len(params) == 1 else "s"
+        signature = f"{len(params)} argument{plural} ({listed})"
+    else:
+        signature = "no arguments"
+
+    def keyword(key):
+        key = convert.wit_text(key)
+        encoded = key.encode("utf-8")
+        if len(encoded) <= SHOWN_KEYWORD_BYTES:
+            return key
+        return encoded[:SHOWN_KEYWORD_BYTES].decode("utf-8", "ignore") + "\u2026"
+
+    keys = list(kwargs)
+    keywords = [keyword(key) for key in keys[:SHOWN_KEYWORDS]]
+    if len(keys) > SHOWN_KEYWORDS:
+        keywords.append(f"{len(keys) - SHOWN_KEYWORDS} more")
+    if not args and not keywords:
+        got = "none"
+    elif not keywords:
+        got = f"{len(args)} positional"
+    elif len(keywords) == 1:
+        got = f"{len(args)} positional and the keyword {keywords[0]}"
+    else:
+        got = f"{len(args)} positional and the keywords {', '.join(keywords)}"
+    return f"{function}() takes {signature}, got {got}"
+
+
 def exception_for(function, error):
     """The Python exception an action error raises: the type says what went wrong in
     Python's terms, the message is the host's."""
@@ -120,6 +171,16 @@ def refuse(run, function, error):
     raise exception from None
 
 
+def refuse_unbound(run, function, message):
+    """Raises the TypeError of a call that does not bind, remembered, as the invalid
+    argument the host counted it as, for the failure report."""
+    error = wit_types.ActionError_InvalidArgument(message)
+    exception = TypeError(message)
+    setattr(exception, ACTION_ERROR, error)
+    run.last_refusal = (f"TypeError: {exception}", error)
+    raise exception from None
+
+
 def make(run, name, wit_function, params, result):
     """The Python callable for one robot function."""
     names = [param for param, _ in params]
@@ -127,7 +188,14 @@ def make(run, name, wit_function, params, result):
     to_python = RESULT[result]
 
     def robot_function(*args, **kwargs):
-        values = bind(name, names, args, kwargs)
+        try:
+            values = bind(name, names, args, kwargs)
+        except TypeError:
+            # Counted by the host as a refused argument, then raised as Python would.
+            message = unbound(name, params, args, kwargs)
+            run.before_host_call(caller_frame())
+            console.refused_arguments(name, message)
+            refuse_unbound(run, name, message)
         # Converted before the host hears of the call: a generator argument runs the
         # program's code (robot calls too) here, where Monty ran it before the call.
         refusal = None

@@ -63,6 +63,10 @@ pub fn is_robot_function(name: &str) -> bool {
 pub enum CallError {
     /// The robot refused the action, or its arguments were not valid for it.
     Action(ActionError),
+    /// The arguments do not bind to the function's parameters (too many or too few, a
+    /// keyword it does not take, one given twice): told to the host, which counts it as
+    /// a refused argument, and raised as the TypeError Python raises, with this message.
+    Unbound(String),
     /// The call itself is malformed in Python terms (arity, unknown keyword).
     Python(MontyException),
 }
@@ -87,7 +91,11 @@ pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObjec
         )));
     };
     let params: Vec<&str> = function.params.iter().map(|(param, _)| *param).collect();
-    let values = bind(function.name, &params, args, kwargs).map_err(CallError::Python)?;
+    let Ok(values) = bind(function.name, &params, args, kwargs) else {
+        let message = unbound(function, args, kwargs);
+        crate::mortar::robot::console::refused_arguments(name, &message);
+        return Err(CallError::Unbound(message));
+    };
     let mut converted = Vec::with_capacity(values.len());
     for ((param, kind), value) in function.params.iter().zip(&values) {
         let what = format!("argument '{param}'");
@@ -108,6 +116,61 @@ pub fn call(name: &str, args: &[MontyObject], kwargs: &[(MontyObject, MontyObjec
         converted.push(arg);
     }
     dispatch(name, &converted).map_err(CallError::Action)
+}
+
+/// What a kind of parameter takes, for the message of a call that does not bind.
+fn takes(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Name => "a string",
+        Kind::Order => "an integer",
+        Kind::Pose => "a pose",
+        Kind::Position => "a position",
+        Kind::Number => "a number",
+        Kind::Numbers => "a list of numbers",
+        Kind::Poses => "a list of poses",
+    }
+}
+
+/// The most keywords, and the most bytes of each, the message of a call that does not
+/// bind names: it stays under the 256 bytes the host keeps of a refusal.
+const SHOWN_KEYWORDS: usize = 3;
+const SHOWN_KEYWORD_BYTES: usize = 32;
+
+/// The message of a call whose arguments do not bind to `function`'s parameters, in the
+/// words of the CPython guest's robot.py (`unbound`): what the function takes and what
+/// the call gave, e.g. "move_to() takes 1 argument (object_position: a pose), got 0
+/// positional and the keyword pose".
+fn unbound(function: &Function, args: &[MontyObject], kwargs: &[(MontyObject, MontyObject)]) -> String {
+    let signature = match function.params {
+        [] => "no arguments".to_owned(),
+        params => {
+            let listed: Vec<String> = params.iter().map(|(param, kind)| format!("{param}: {}", takes(*kind))).collect();
+            let plural = if params.len() == 1 { "" } else { "s" };
+            format!("{} argument{plural} ({})", params.len(), listed.join(", "))
+        }
+    };
+    let keyword = |key: &MontyObject| {
+        let key = key.as_ref().as_str().map_or_else(|| convert::repr(key.as_ref()), str::to_owned);
+        if key.len() <= SHOWN_KEYWORD_BYTES {
+            return key;
+        }
+        let mut end = SHOWN_KEYWORD_BYTES;
+        while !key.is_char_boundary(end) {
+            end -= 1;
+        }
+        format!("{}…", &key[..end])
+    };
+    let mut keywords: Vec<String> = kwargs.iter().take(SHOWN_KEYWORDS).map(|(key, _)| keyword(key)).collect();
+    if kwargs.len() > SHOWN_KEYWORDS {
+        keywords.push(format!("{} more", kwargs.len() - SHOWN_KEYWORDS));
+    }
+    let got = match (args.len(), keywords.len()) {
+        (0, 0) => "none".to_owned(),
+        (positional, 0) => format!("{positional} positional"),
+        (positional, 1) => format!("{positional} positional and the keyword {}", keywords[0]),
+        (positional, _) => format!("{positional} positional and the keywords {}", keywords.join(", ")),
+    };
+    format!("{}() takes {signature}, got {got}", function.name)
 }
 
 /// Matches positional and keyword arguments to the parameters of `function`, as Python would.

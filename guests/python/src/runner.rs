@@ -241,6 +241,14 @@ fn robot_call(
         Ok(value) => ExtFunctionResult::Return(value),
         Err(CallError::Python(exception)) => ExtFunctionResult::Error(exception),
         Err(CallError::Action(error)) => ExtFunctionResult::Error(refusal(name, error, line, last_refusal)),
+        // The host counted it as the invalid argument it remembers here, so that if the
+        // TypeError escapes it is that refusal, not a second error.
+        Err(CallError::Unbound(message)) => {
+            let exception = MontyException::new(ExcType::TypeError, Some(message.clone()));
+            let error = ActionError::InvalidArgument(message);
+            *last_refusal = Some(LastRefusal { summary: exception.summary(), error, line });
+            ExtFunctionResult::Error(exception)
+        }
     }
 }
 
