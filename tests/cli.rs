@@ -233,14 +233,17 @@ fn check_finds_what_blocks_the_scene_before_any_program_runs() {
             format!("{brick_wall}{}", obstacle("lamp", "[1.5, 0.0, 1.8]")),
             vec![
                 "robot: at home, the robot's wrist would be inside lamp",
-                "object brick_4: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked: the robot's forearm would be inside lamp",
+                "object brick_4: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked 0.02 m along it: the robot's forearm would be inside lamp",
             ],
         ),
-        // A box 0.3 m above brick_1, where its approach begins.
+        // A box 0.3 m above brick_1, where its approach begins: the forearm, which stands
+        // higher still, meets it over brick_1 and its two neighbours.
         (
             format!("{brick_wall}{}", obstacle("crate", "[1.15, -0.35, 0.95]")),
             vec![
-                "object brick_1: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked: the robot's wrist would be inside crate",
+                "object brick_1: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked 0.02 m along it: the robot's forearm would be inside crate",
+                "object brick_2: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked 0.02 m along it: the robot's forearm would be inside crate",
+                "object brick_5: cannot be picked where it lies: its approach (0.3 m back from it along the tool) is blocked 0.02 m along it: the robot's forearm would be inside crate",
             ],
         ),
         (
@@ -249,12 +252,35 @@ fn check_finds_what_blocks_the_scene_before_any_program_runs() {
         ),
         (
             brick_wall.replacen(target_1, "pose = [1.3, 0.9, 0.45, 0.0, 0.0, 0.0]", 1),
-            vec!["target 1 (brick_1): lies inside assembly_area table"],
+            // Sunk 7 cm into the table: its approach starts inside the table too, and the
+            // brick laid on it has nothing under its centre.
+            vec![
+                "target 1 (brick_1): cannot be placed: its approach (0.3 m back from it along the tool) is blocked 0.02 m along it: the held brick_1 would be inside assembly_area table",
+                "target 1 (brick_1): lies inside assembly_area table",
+                "target 5 (brick_5): would tip over",
+            ],
         ),
         // The wall's top brick 0.1 m above the course it lies on.
         (
             brick_wall.replacen("pose = [1.9, 0.9, 0.92, 0.0, 0.0, 0.0]", "pose = [1.9, 0.9, 1.02, 0.0, 0.0, 0.0]", 1),
             vec!["target 12 (brick_12): floats: nothing holds it up (its underside at 0.920 m"],
+        ),
+        // A small lamp just over brick_2's place: the gripper passes beside it, the held
+        // brick, lifted 4 cm on its way back, does not (and brick_6, above, would lie in it).
+        (
+            format!(
+                "{brick_wall}\n[[obstacles]]\nname = \"lamp\"\ncenter = [1.58, 0.96, 0.66]\nsize = [0.03, 0.03, 0.02]\n"
+            ),
+            vec![
+                "target 2 (brick_2): cannot be placed: its approach (0.3 m back from it along the tool) is blocked 0.04 m along it: the held brick_2 would be inside lamp",
+                "target 6 (brick_6): cannot be placed: its approach (0.3 m back from it along the tool) is blocked 0.02 m along it: the held brick_6 would be inside lamp",
+                "target 6 (brick_6): lies inside lamp",
+            ],
+        ),
+        // The top course's last brick 5 cm past the end of the course below: it tips.
+        (
+            brick_wall.replacen("pose = [1.9, 0.9, 0.92, 0.0, 0.0, 0.0]", "pose = [2.05, 0.9, 0.92, 0.0, 0.0, 0.0]", 1),
+            vec!["target 12 (brick_12): would tip over: its centre lies beyond everything it rests on"],
         ),
         (
             brick_wall.replacen("size = [0.2, 0.2, 0.2]", "size = [0.2, 0.3, 0.2]", 1),

@@ -78,7 +78,7 @@ pub fn check(task: &Task) -> Vec<Finding> {
     if let Some(problem) = reach.home_in_collision() {
         add("robot".into(), format!("at home, {problem}"));
     }
-    let unreachable = |pose: &Pose| reach.problem(pose);
+
     // The person of a collaborative task places some pieces; the robot never handles them.
     let by_person: HashSet<&str> = task
         .file
@@ -89,7 +89,7 @@ pub fn check(task: &Task) -> Vec<Finding> {
     for (index, object) in task.file.objects.iter().enumerate() {
         let grasp = world.grasp_pose(index);
         if !by_person.contains(object.name.as_str())
-            && let Some(problem) = unreachable(&grasp)
+            && let Some(problem) = reach.problem(&grasp, None)
         {
             add(format!("object {}", object.name), format!("cannot be picked where it lies: {problem}"));
         }
@@ -103,8 +103,10 @@ pub fn check(task: &Task) -> Vec<Finding> {
     }
     for target in task.file.targets.iter().filter(|t| !by_person.contains(t.object.as_str())) {
         let Some(index) = task.file.objects.iter().position(|o| o.name == target.object) else { continue };
-        let place = world.grasp_pose_at(index, &Pose::from_array(target.pose));
-        if let Some(problem) = unreachable(&place) {
+        let target_pose = Pose::from_array(target.pose);
+        let place = world.grasp_pose_at(index, &target_pose);
+        let piece = &world.pieces[index];
+        if let Some(problem) = reach.problem(&place, Some((&piece.name, piece.size, &target_pose))) {
             add(format!("target {} ({})", target.order, target.object), format!("cannot be placed: {problem}"));
         }
     }
