@@ -7,7 +7,6 @@
 //! `# line: id=N` the line the condition's error names.
 
 use std::collections::BTreeSet;
-use std::path::PathBuf;
 
 use serde_json::Value;
 
@@ -54,18 +53,9 @@ fn with_status(report: &Value, status: &str) -> BTreeSet<String> {
 
 #[test]
 fn programs_that_try_to_pass_without_doing_the_task_fail_what_they_break() {
-    let dir = root().join("tests/corpus/cheating");
-    let mut programs: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "py"))
-        .collect();
-    programs.sort();
+    let programs = crate::common::python_files("tests/corpus/cheating");
     assert!(programs.len() >= 7, "{} programs", programs.len());
-    for path in programs {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let source = std::fs::read_to_string(&path).unwrap();
+    for (name, source) in programs {
         let expected = expected(&source);
         let report = report_for(&expected.task, &source);
         assert_eq!(report["met"], false, "{name}");

@@ -3,8 +3,6 @@
 //! syntax errors are reported as CPython reports them, and each interpreter gives the
 //! same report for the same program every time.
 
-use std::path::PathBuf;
-
 use mortar::run::PythonChoice;
 use mortar::sandbox::Limits;
 use serde_json::Value;
@@ -14,21 +12,7 @@ use crate::common::{INTERPRETERS, errors, report_in, report_json, run_in, withou
 const BRICK_WALL: &str = "tasks/01-brick-wall.toml";
 
 fn corpus() -> Vec<(String, String)> {
-    let dir = crate::common::root().join("tests/corpus/llm_style");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(Result::ok)
-        .map(|entry| entry.path())
-        .filter(|path| path.extension().is_some_and(|e| e == "py"))
-        .collect();
-    paths.sort();
-    paths
-        .into_iter()
-        .map(|path| {
-            let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            (name, std::fs::read_to_string(&path).unwrap())
-        })
-        .collect()
+    crate::common::python_files("tests/corpus/llm_style")
 }
 
 #[test]
@@ -295,19 +279,9 @@ struct CorpusProgram {
 }
 
 fn both_interpreters_corpus() -> Vec<CorpusProgram> {
-    let dir = crate::common::root().join("tests/corpus/both_interpreters");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(Result::ok)
-        .map(|entry| entry.path())
-        .filter(|path| path.extension().is_some_and(|e| e == "py"))
-        .collect();
-    paths.sort();
-    paths
+    crate::common::python_files("tests/corpus/both_interpreters")
         .into_iter()
-        .map(|path| {
-            let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            let source = std::fs::read_to_string(&path).unwrap();
+        .map(|(name, source)| {
             let mut header = source.lines();
             let task = header.next().and_then(|line| line.strip_prefix("# Task: ")).map(str::to_owned);
             let expect = header.next().and_then(|line| line.strip_prefix("# Expect: "));

@@ -137,3 +137,20 @@ pub fn unmet(report: &Value) -> Vec<String> {
         .map(|c| c.iter().filter(|c| c["met"] == false).filter_map(|c| c["id"].as_str().map(str::to_owned)).collect())
         .unwrap_or_default()
 }
+
+/// The Python programs of a corpus folder (relative to the repository), sorted by name:
+/// each file's name and text.
+pub fn python_files(folder: &str) -> Vec<(String, String)> {
+    let dir = root().join(folder);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|entry| entry.path())
+        .filter(|path| path.extension().is_some_and(|e| e == "py"))
+        .collect();
+    paths.sort();
+    paths
+        .into_iter()
+        .map(|path| (path.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&path).unwrap()))
+        .collect()
+}

@@ -3,6 +3,7 @@
 //! pose the task states (the tool ahead of the base at a height, pointing along X).
 
 use crate::cell::Cell;
+use crate::cell::trace::{RobotState, TraceEntry};
 use crate::geometry::Vec3;
 
 use super::{ConditionOutcome, over_events};
@@ -18,15 +19,9 @@ pub(super) fn arm_home_before(cell: &Cell, actions: &[String]) -> ConditionOutco
     let Some(home) = cell.robot.description.arm.as_ref().map(|arm| arm.home) else {
         return ConditionOutcome::vacuous("the robot has no arm");
     };
-    let mut seen = 0;
-    let mut problems = Vec::new();
-    let mut first = None;
-    for (index, entry) in trace.iter().enumerate() {
-        if !actions.iter().any(|name| name == entry.action.name()) {
-            continue;
-        }
+    let (mut seen, mut problems, mut first) = (0, Vec::new(), None);
+    for (index, entry, before) in calls_of(cell, actions) {
         seen += 1;
-        let before = index.checked_sub(1).map_or(&cell.start().robot, |i| &trace[i].robot_after);
         let off_deg = (0..6).map(|j| (before.config.joints[j] - home[j]).abs().to_degrees()).fold(0.0, f64::max);
         if off_deg > HOME_TOLERANCE_DEG {
             first = first.or(Some(index));
@@ -51,11 +46,7 @@ const AXIS_TOLERANCE_DEG: f64 = 2.0;
 pub(super) fn carrying_pose_before(cell: &Cell, actions: &[String], ahead_m: f64, z_m: f64) -> ConditionOutcome {
     let trace = cell.trace();
     let (mut seen, mut problems, mut first) = (0, Vec::new(), None);
-    for (index, entry) in trace.iter().enumerate() {
-        let before = index.checked_sub(1).map_or(&cell.start().robot, |i| &trace[i].robot_after);
-        if !actions.iter().any(|name| name == entry.action.name()) || before.held.is_none() {
-            continue;
-        }
+    for (index, entry, before) in calls_of(cell, actions).filter(|(.., before)| before.held.is_some()) {
         seen += 1;
         let tool = cell.robot.tool_transform_at(&before.config);
         let base = before.config.base;
@@ -72,4 +63,19 @@ pub(super) fn carrying_pose_before(cell: &Cell, actions: &[String], ahead_m: f64
     }
     let met = format!("the arm was at the carrying pose before each of {seen} calls made holding a piece");
     over_events(seen, &format!("no call of {} holding a piece", actions.join(" or ")), met, &problems, first, trace)
+}
+
+/// Each call of one of `actions` in the trace: its index, its entry, and the robot as
+/// the action before left it (or as the run began).
+fn calls_of<'a>(
+    cell: &'a Cell,
+    actions: &'a [String],
+) -> impl Iterator<Item = (usize, &'a TraceEntry, &'a RobotState)> {
+    let trace = cell.trace();
+    trace.iter().enumerate().filter(|(_, entry)| actions.iter().any(|name| name == entry.action.name())).map(
+        move |(index, entry)| {
+            let before = index.checked_sub(1).map_or(&cell.start().robot, |i| &trace[i].robot_after);
+            (index, entry, before)
+        },
+    )
 }
