@@ -191,7 +191,8 @@ fn far_from_everything_a_move_is_checked_at_fewer_points_than_the_planner_made()
     let (cell, lifted) = holding_the_rod(&task);
     let plan = straight(&cell, &lifted.raised(0.4));
     let mut work = mortar::work::WorkMeter::unlimited();
-    mortar::policy::sweep_plan(&cell.robot, &plan, &cell.world, &mut work).unwrap();
+    let own_pairs = mortar::policy::self_collision::SelfPairs::new(&cell.robot, &cell.robot.configuration());
+    mortar::policy::sweep_plan(&cell.robot, &plan, &cell.world, &own_pairs, &mut work).unwrap();
     let (checks, points) = (work.used() as usize, plan.waypoints.len());
     // The rod lies across the arm, near its own upper arm and forearm, whose clearance
     // the sweep keeps too: still fewer checks than the planner's points.

@@ -75,6 +75,9 @@ struct PendingPlan {
 /// Robot, world, simulated clock and trace of one run.
 pub struct Cell {
     pub robot: Robot,
+    /// Which of the robot's own bodies the safety policy tests against each other:
+    /// worked out once, from the robot's description.
+    own_pairs: policy::self_collision::SelfPairs,
     pub world: World,
     targets: Vec<(i64, String, Pose)>,
     person: Option<Person>,
@@ -105,7 +108,9 @@ impl Cell {
         let world = World::from_task(&task.file);
         let start =
             Start { robot: robot_state(&robot, &world), pieces: piece_poses(&world), fixtures: world.fixtures.clone() };
+        let own_pairs = policy::self_collision::SelfPairs::new(&robot, &robot.configuration());
         Self {
+            own_pairs,
             robot,
             world,
             start,
@@ -414,7 +419,7 @@ impl Cell {
                 break;
             };
             self.work.charge(segment.waypoints.len() as u64)?;
-            match policy::check_plan(&probe, &segment, &self.world, &mut self.work) {
+            match policy::check_plan(&probe, &segment, &self.world, &self.own_pairs, &mut self.work) {
                 Ok(()) => {}
                 Err(error) if error.kind == ActionErrorKind::HostLimit => return Err(error),
                 Err(_) => break,
@@ -650,7 +655,7 @@ impl Cell {
 
     /// The policy's sweep of `plan`; a refusal's way is kept for the trace.
     fn sweep(&mut self, plan: &Plan) -> Result<(), ActionError> {
-        policy::sweep_plan(&self.robot, plan, &self.world, &mut self.work).map_err(|refusal| {
+        policy::sweep_plan(&self.robot, plan, &self.world, &self.own_pairs, &mut self.work).map_err(|refusal| {
             let error = refusal.error.clone();
             self.stopped = Some(refusal);
             error

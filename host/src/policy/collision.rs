@@ -486,13 +486,27 @@ impl Clearance {
     }
 }
 
-/// The distance between two bodies (0 where they overlap): an arm link against a box in
-/// closed form (distance.rs), the rest by parry (their boxes' distance if parry cannot
+/// The distance between two bodies (0 where they overlap): an arm link against a box or
+/// another link in closed form (distance.rs), two boxes by parry (their boxes' distance if parry cannot
 /// measure the pair).
 fn exact_distance(part: &Body, body: &Body, between_boxes: f64) -> f64 {
-    if let (Solid::Capsule(capsule), Solid::Cuboid(cuboid)) = (&part.solid, &body.solid) {
-        let [a, b] = [capsule.segment.a, capsule.segment.b].map(|p| body.pose.inverse_transform_point(part.pose * p));
-        return (distance::segment_to_box(a, b, cuboid.half_extents) - capsule.radius).max(0.0);
+    let capsule_to_box = |capsule: &Capsule, at: &Transform, cuboid: &Cuboid, box_pose: &Transform| {
+        let [a, b] = [capsule.segment.a, capsule.segment.b].map(|p| box_pose.inverse_transform_point(*at * p));
+        (distance::segment_to_box(a, b, cuboid.half_extents) - capsule.radius).max(0.0)
+    };
+    match (&part.solid, &body.solid) {
+        (Solid::Capsule(capsule), Solid::Cuboid(cuboid)) => {
+            return capsule_to_box(capsule, &part.pose, cuboid, &body.pose);
+        }
+        (Solid::Cuboid(cuboid), Solid::Capsule(capsule)) => {
+            return capsule_to_box(capsule, &body.pose, cuboid, &part.pose);
+        }
+        (Solid::Capsule(first), Solid::Capsule(second)) => {
+            let [a, b] = [first.segment.a, first.segment.b].map(|p| part.pose * p);
+            let [c, d] = [second.segment.a, second.segment.b].map(|p| body.pose * p);
+            return (distance::segment_to_segment(a, b, c, d) - first.radius - second.radius).max(0.0);
+        }
+        (Solid::Cuboid(_), Solid::Cuboid(_)) => {}
     }
     distance(&part.pose, part.shape(), &body.pose, body.shape())
         .map_or(between_boxes, |measured| measured.distance)

@@ -65,9 +65,67 @@ pub fn segment_to_box(p0: Vec3, p1: Vec3, half: Vec3) -> f64 {
     least.sqrt()
 }
 
+/// The distance between the segments `p0`–`p1` and `q0`–`q1`: two arm links, which the
+/// robot's clearance to itself measures at every check (the classic closest points of
+/// two segments: the unconstrained pair of parameters, each clamped to [0, 1] and the
+/// other recomputed from it).
+pub fn segment_to_segment(p0: Vec3, p1: Vec3, q0: Vec3, q1: Vec3) -> f64 {
+    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
+    let (a, e, f) = (d1.length_squared(), d2.length_squared(), d2.dot(r));
+    let (s, t) = if a <= f64::EPSILON && e <= f64::EPSILON {
+        (0.0, 0.0)
+    } else if a <= f64::EPSILON {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(r);
+        if e <= f64::EPSILON {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(d2);
+            let denominator = a * e - b * b;
+            let mut s = if denominator > 0.0 { ((b * f - c * e) / denominator).clamp(0.0, 1.0) } else { 0.0 };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    (p0 + d1 * s).distance(q0 + d2 * t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn two_segments_are_as_far_apart_as_their_closest_points() {
+        let v = Vec3::new;
+        // Crossing at right angles, 1 m apart in Z.
+        assert!(
+            (segment_to_segment(v(-1.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, -1.0, 1.0), v(0.0, 1.0, 1.0)) - 1.0).abs()
+                < 1e-12
+        );
+        // Parallel, overlapping along X, 0.5 m apart.
+        assert!(
+            (segment_to_segment(v(0.0, 0.0, 0.0), v(2.0, 0.0, 0.0), v(1.0, 0.5, 0.0), v(3.0, 0.5, 0.0)) - 0.5).abs()
+                < 1e-12
+        );
+        // End to end along a line, 1 m between the ends.
+        assert!(
+            (segment_to_segment(v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(2.0, 0.0, 0.0), v(3.0, 0.0, 0.0)) - 1.0).abs()
+                < 1e-12
+        );
+        // A point against a segment.
+        assert!(
+            (segment_to_segment(v(0.5, 2.0, 0.0), v(0.5, 2.0, 0.0), v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0)) - 2.0).abs()
+                < 1e-12
+        );
+    }
     use rand::rngs::StdRng;
     use rand::{RngExt, SeedableRng};
     use rapier3d_f64::parry::query::distance;

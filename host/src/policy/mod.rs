@@ -36,8 +36,14 @@ impl From<ActionError> for Refusal {
 
 /// Refuses a plan that would collide anywhere along its way (a protective stop: the
 /// robot does not move). See [`sweep_plan`].
-pub fn check_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMeter) -> Result<(), ActionError> {
-    sweep_plan(robot, plan, world, work).map_err(|refusal| refusal.error)
+pub fn check_plan(
+    robot: &Robot,
+    plan: &Plan,
+    world: &World,
+    own_pairs: &self_collision::SelfPairs,
+    work: &mut WorkMeter,
+) -> Result<(), ActionError> {
+    sweep_plan(robot, plan, world, own_pairs, work).map_err(|refusal| refusal.error)
 }
 
 /// Sweeps a plan against the scene, the robot itself and the workspace. The way is
@@ -49,8 +55,15 @@ pub fn check_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
 /// moves both alike), each adding at most its turn times its reach. The bound
 /// adds up along the planner's points, so a check far from everything reaches past
 /// several of them. Each check is charged to `work`. A refusal says where the motion was
-/// stopped.
-pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMeter) -> Result<(), Refusal> {
+/// stopped. `own_pairs` are the robot's pairs of its own bodies to test (worked out once
+/// per robot: see self_collision.rs).
+pub fn sweep_plan(
+    robot: &Robot,
+    plan: &Plan,
+    world: &World,
+    own_pairs: &self_collision::SelfPairs,
+    work: &mut WorkMeter,
+) -> Result<(), Refusal> {
     let Some(start) = plan.waypoints.first() else {
         return Ok(());
     };
@@ -65,7 +78,6 @@ pub fn sweep_plan(robot: &Robot, plan: &Plan, world: &World, work: &mut WorkMete
     };
     // How far the robot may move before the next check; the start is where it stands.
     let mut clearance = collision::Clearance::default();
-    let own_pairs = self_collision::SelfPairs::new(robot, start);
     let mut own_clearance = collision::Clearance::default();
     let mut free_at = |bodies: &[collision::Body]| {
         clearance.measure(bodies, &scene).min(own_pairs.clearance(&mut own_clearance, bodies))
