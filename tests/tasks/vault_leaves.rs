@@ -80,3 +80,23 @@ fn a_drawing_out_along_the_leaf_is_aside_not_away() {
     let detail = condition(&report, "drawing-out")["detail"].as_str().unwrap();
     assert!(detail.contains("drawn out aside, not straight away from the other leaf (90°"), "{detail}");
 }
+
+#[test]
+fn a_waypoint_just_above_the_place_on_the_way_down_is_part_of_the_approach() {
+    // 1 cm above the place, then down to it, then the drawing-out as usual: met.
+    let report = report_of(&variant(
+        "    move_to(place)\n    move_to(shifted(place, away, 0))\n",
+        "    move_to(shifted(place, 0, 0.01))\n    move_to(place)\n    move_to(shifted(place, away, 0))\n",
+    ));
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+}
+
+#[test]
+fn a_drawing_out_made_by_joint_moves_is_not_straight() {
+    let report = report_of(&variant(
+        "    move_to(shifted(place, away, 0))\n    move_to(place)\n",
+        "    move_joints(shifted(place, away, 0))\n    move_joints(place)\n",
+    ));
+    let detail = condition(&report, "drawing-out")["detail"].as_str().unwrap();
+    assert!(detail.contains("was drawn out by a joint move (move_joints), not straight"), "{detail}");
+}

@@ -42,19 +42,31 @@ pub fn drawing_out(task: &TaskFile, cell: &Cell, min_m: f64, max_m: f64) -> Cond
             }
             points
         };
-        // The motions at the place, nearest the release first, and the arrival before them.
+        // The motions near the place, nearest the release first; of them, those after the
+        // tool first stood at the place are the drawing-out (a waypoint just above the
+        // place on the way down is part of the approach).
         let motions: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).collect();
-        let at_place = motions.iter().take_while(|e| points_of(e).iter().all(near)).count();
-        let arrived =
-            motions.get(at_place).is_some_and(|e| e.tool_after.position().to_vec().distance(place) <= SAME_POINT_M);
-        let points: Vec<Vec3> = motions[..at_place].iter().flat_map(|e| points_of(e)).collect();
+        let near_place = motions.iter().take_while(|e| points_of(e).iter().all(near)).count();
+        let at_place = |e: &&TraceEntry| e.tool_after.position().to_vec().distance(place) <= SAME_POINT_M;
+        let arrival = (0..=near_place).rev().find(|&k| motions.get(k).is_some_and(at_place) && k > 0);
+        let fitting: &[&TraceEntry] = arrival.map_or(&[], |k| &motions[..k]);
+        let points: Vec<Vec3> = fitting.iter().flat_map(|e| points_of(e)).collect();
         let out = points.iter().copied().max_by(|a, b| a.distance(place).total_cmp(&b.distance(place)));
-        let Some(out) = out.filter(|_| arrived && at_place > 0) else {
+        let Some(out) = out else {
             first = first.or(Some(index));
             problems
                 .push(format!("{object} (action {index}) was released without a drawing-out movement at its place"));
             continue;
         };
+        // "Straight away and back": each of its motions straight, not a joint move.
+        if let Some(joint) = fitting.iter().find(|e| !e.is_straight()) {
+            first = first.or(Some(index));
+            problems.push(format!(
+                "{object} (action {index}) was drawn out by a joint move ({}), not straight",
+                joint.action.name()
+            ));
+            continue;
+        }
         let sideways = (out - place).truncate();
         let level = points.iter().all(|p| (p.z - place.z).abs() <= SAME_POINT_M);
         if !(level && (min_m..=max_m).contains(&sideways.length())) {

@@ -142,10 +142,10 @@ pub fn evaluate(check: &ConditionCheck, task: &TaskFile, cell: &Cell) -> Conditi
         ConditionCheck::PlacementMotions { modes } => motions::placement_motions(trace, modes),
         ConditionCheck::ArmHomeBefore { actions } => posture::arm_home_before(cell, actions),
         ConditionCheck::CarryingPoseBefore { actions, ahead_m, z_m } => {
-            posture::carrying_pose_before(cell, actions, *ahead_m, *z_m)
+            posture::carrying_pose_before(task, cell, actions, *ahead_m, *z_m)
         }
         ConditionCheck::HandledFromAreas { grasps_at, places_at } => {
-            stations::handled_from_areas(cell, grasps_at, places_at)
+            stations::handled_from_areas(task, cell, grasps_at, places_at)
         }
         ConditionCheck::MotionSteps { after, steps, tolerance_m } => {
             steps::motion_steps(cell, *after, steps, *tolerance_m)

@@ -4,7 +4,8 @@
 
 use crate::cell::Cell;
 use crate::cell::trace::{RobotState, TraceEntry};
-use crate::geometry::Vec3;
+use crate::geometry::{Pose, Vec3};
+use crate::task::TaskFile;
 
 use super::{ConditionOutcome, over_events};
 
@@ -42,8 +43,15 @@ const AXIS_TOLERANCE_DEG: f64 = 2.0;
 
 /// Every call of one of `actions` made holding a piece finds the tool `ahead_m` ahead of
 /// the base's centre (along X, the base's heading) at the height `z_m`, its axis
-/// pointing along +X.
-pub(super) fn carrying_pose_before(cell: &Cell, actions: &[String], ahead_m: f64, z_m: f64) -> ConditionOutcome {
+/// pointing along +X, and the piece turned as it will stand at its target (a slab
+/// upright, not on a corner).
+pub(super) fn carrying_pose_before(
+    task: &TaskFile,
+    cell: &Cell,
+    actions: &[String],
+    ahead_m: f64,
+    z_m: f64,
+) -> ConditionOutcome {
     let trace = cell.trace();
     let (mut seen, mut problems, mut first) = (0, Vec::new(), None);
     for (index, entry, before) in calls_of(cell, actions).filter(|(.., before)| before.held.is_some()) {
@@ -53,10 +61,22 @@ pub(super) fn carrying_pose_before(cell: &Cell, actions: &[String], ahead_m: f64
         let want = Vec3::new(base.x + ahead_m, base.y, z_m);
         let off = tool.translation.distance(want);
         let axis = (tool.rotation * Vec3::Z).angle_between(Vec3::X).to_degrees();
+        let turned = before.held.and_then(|held| {
+            let piece = cell.world.pieces.get(held.index)?;
+            let target = task.targets.iter().find(|t| t.object == piece.name)?;
+            let carried = Pose::from_transform(&(tool * held.in_tool));
+            Some(carried.rotation_angle_to(&Pose::from_array(target.pose)).to_degrees())
+        });
         if off > POSE_TOLERANCE_M || axis > AXIS_TOLERANCE_DEG {
             first = first.or(Some(index));
             problems.push(format!(
                 "{} (action {index}) began with the tool {off:.3} m from the carrying pose and its axis {axis:.0}° from +X",
+                entry.action.name()
+            ));
+        } else if let Some(turned) = turned.filter(|&deg| deg > AXIS_TOLERANCE_DEG) {
+            first = first.or(Some(index));
+            problems.push(format!(
+                "{} (action {index}) began with the piece turned {turned:.0}° from how it stands at its target",
                 entry.action.name()
             ));
         }

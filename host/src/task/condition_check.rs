@@ -125,8 +125,8 @@ pub enum ConditionCheck {
     /// `ahead_m` ahead of the base's centre, `z_m` high, pointing along +X (a carrying
     /// pose).
     CarryingPoseBefore { actions: Vec<String>, ahead_m: f64, z_m: f64 },
-    /// Each grasp is made with the base at a floor area whose name starts with
-    /// `grasps_at`, each release at one whose name starts with `places_at`.
+    /// Each grasp is made with the base's centre inside a floor area whose name starts
+    /// with `grasps_at`, each release inside one whose name starts with `places_at`.
     HandledFromAreas { grasps_at: String, places_at: String },
     /// The motions right after each grasp (`after` = "grasps") or right before each
     /// release (`after` = "places") make these steps, in order.
