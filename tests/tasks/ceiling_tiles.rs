@@ -110,3 +110,13 @@ fn installing_the_last_row_before_the_middle_one_fails_the_assembly_order() {
     assert_eq!(errors[0].0, "wrong_action");
     assert!(errors[0].2.contains("tile_4 (step 4) was placed after step 9"), "{errors:?}");
 }
+
+#[test]
+fn the_pull_out_made_as_two_straight_moves_along_one_line_is_one_pull() {
+    // Half the 0.5 m first, then the rest: one stated motion, made as two commands.
+    let report = report_of(&variant(
+        "    move_to(at(pick, z=pick[2] + LIFT_OFF, dy=-PULL_OUT))\n",
+        "    move_to(at(pick, z=pick[2] + LIFT_OFF, dy=-PULL_OUT / 2))\n    move_to(at(pick, z=pick[2] + LIFT_OFF, dy=-PULL_OUT))\n",
+    ));
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+}

@@ -153,3 +153,12 @@ fn installing_column_by_column_fails_the_assembly_order() {
     assert_eq!(errors.len(), 1, "{errors:?}");
     assert_eq!((errors[0].0.as_str(), errors[0].1), ("wrong_action", Some(line_of("turn_off_suction_pump()"))));
 }
+
+#[test]
+fn a_lift_made_as_two_lifts_is_one_lift() {
+    let report = report_of(&variant(
+        "    lift_to(shifted(place, -IN_FRONT, 0))\n",
+        "    lift_to(shifted(place, -IN_FRONT, -0.05))\n    lift_to(shifted(place, -IN_FRONT, 0))\n",
+    ));
+    assert_eq!(report["condition_recall"], 1.0, "{:#}", report["conditions"]);
+}

@@ -11,6 +11,7 @@ mod grasping;
 mod motions;
 mod placement;
 mod posture;
+mod runs;
 mod stations;
 mod steps;
 pub mod verdict;

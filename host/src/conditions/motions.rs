@@ -1,6 +1,7 @@
 //! Checkers of how motions are made: the motion modes before each placement, the
 //! tilted insertion through a grid, and the grasp check before driving with a load.
 
+use super::runs::runs;
 use super::{ConditionOutcome, handling_events, summarize};
 use crate::action::Action;
 use crate::cell::trace::{Effect, TraceEntry};
@@ -31,30 +32,35 @@ pub fn placement_motions(trace: &[TraceEntry], modes: &[String]) -> ConditionOut
             continue;
         }
         placements += 1;
-        let mut before: Vec<usize> = (0..index).rev().filter(|&i| trace[i].is_motion()).take(modes.len()).collect();
-        before.reverse();
-        let used: Vec<&str> = before.iter().filter_map(|&i| mode_of(&trace[i].action)).collect();
+        // The motions back to the last grasp, a run that continues one motion counting
+        // as one (runs.rs), the last `modes.len()` of them.
+        let handled = |i: &usize| matches!(trace[*i].effect, Some(Effect::Grasped { .. } | Effect::Released { .. }));
+        let mut motions: Vec<usize> =
+            (0..index).rev().take_while(|i| !handled(i)).filter(|&i| trace[i].is_motion()).collect();
+        motions.reverse();
+        let all = runs(trace, &motions);
+        let before = &all[all.len().saturating_sub(modes.len())..];
+        let used: Vec<&str> = before.iter().filter_map(|run| run.mode(trace)).collect();
         if used != modes.iter().map(String::as_str).collect::<Vec<_>>() {
             // The first motion made in the wrong mode.
-            let wrong = before.iter().zip(modes).find(|(i, mode)| mode_of(&trace[**i].action) != Some(mode.as_str()));
-            first = first.or(wrong.map(|(i, _)| *i)).or(Some(index));
+            let wrong = before.iter().zip(modes).find(|(run, mode)| run.mode(trace) != Some(mode.as_str()));
+            first = first.or(wrong.map(|(run, _)| run.first)).or(Some(index));
             problems.push(format!(
                 "{object} (action {index}) was placed after {}, not {}",
                 used.join(" → "),
                 modes.join(" → ")
             ));
-        } else if let Some(&short) = before.iter().find(|&&i| {
-            let entry = &trace[i];
-            matches!(entry.action, Action::SlideTo(_) | Action::LiftTo(_))
-                && entry.tool_before.position().distance(&entry.tool_after.position()) < MIN_MODE_TRAVEL_M
+        } else if let Some(short) = before.iter().find(|run| {
+            matches!(trace[run.first].action, Action::SlideTo(_) | Action::LiftTo(_))
+                && run.start(trace).position().distance(&run.end(trace).position()) < MIN_MODE_TRAVEL_M
         }) {
             // A mode by its name only: a slide or a lift that goes nowhere is none.
-            let entry = &trace[short];
-            let travelled = entry.tool_before.position().distance(&entry.tool_after.position());
-            first = first.or(Some(short));
+            let travelled = short.start(trace).position().distance(&short.end(trace).position());
+            first = first.or(Some(short.first));
             problems.push(format!(
-                "{object} (action {index}): its {} (action {short}) travelled {travelled:.3} m, under the {MIN_MODE_TRAVEL_M} m a motion in that mode must make",
-                mode_of(&entry.action).unwrap_or("motion")
+                "{object} (action {index}): its {} (action {}) travelled {travelled:.3} m, under the {MIN_MODE_TRAVEL_M} m a motion in that mode must make",
+                short.mode(trace).unwrap_or("motion"),
+                short.first
             ));
         }
     }

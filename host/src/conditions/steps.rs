@@ -4,6 +4,7 @@
 //! Task 7's "lift it 0.02 m off the rails and pull it 0.5 m along -Y, then lower it to
 //! 0.9 m", task 9's "a free move to 0.05 m in front of the place and 0.1 m below it".
 
+use super::runs::{Run, runs};
 use super::{ConditionOutcome, handling_events, over_events};
 use crate::cell::Cell;
 use crate::cell::trace::{Effect, TraceEntry};
@@ -36,8 +37,9 @@ pub(super) fn motion_steps(
             ));
             continue;
         }
-        for (number, (&motion, step)) in motions.iter().zip(steps).enumerate() {
-            if let Some(problem) = step_problem(&trace[motion], step, &at, tolerance_m) {
+        for (number, (run, step)) in motions.iter().zip(steps).enumerate() {
+            let motion = run.last;
+            if let Some(problem) = step_problem(trace, run, step, &at, tolerance_m) {
                 first = first.or(Some(motion));
                 problems.push(format!(
                     "the {what} of {object} (action {index}): step {} (action {motion}) {problem}",
@@ -52,23 +54,25 @@ pub(super) fn motion_steps(
 }
 
 /// The `count` motions after the grasp at `event`, or before the release there, in
-/// the order they were made; none past another grasp or release.
-fn motions_beside(trace: &[TraceEntry], event: usize, after: bool, count: usize) -> Vec<usize> {
+/// the order they were made (a run of motions that continue one another counts as one:
+/// runs.rs); none past another grasp or release.
+fn motions_beside(trace: &[TraceEntry], event: usize, after: bool, count: usize) -> Vec<Run> {
     let handled = |i: &usize| matches!(trace[*i].effect, Some(Effect::Grasped { .. } | Effect::Released { .. }));
     let mut motions: Vec<usize> = if after {
-        (event + 1..trace.len()).take_while(|i| !handled(i)).filter(|&i| trace[i].is_motion()).take(count).collect()
+        (event + 1..trace.len()).take_while(|i| !handled(i)).filter(|&i| trace[i].is_motion()).collect()
     } else {
-        (0..event).rev().take_while(|i| !handled(i)).filter(|&i| trace[i].is_motion()).take(count).collect()
+        (0..event).rev().take_while(|i| !handled(i)).filter(|&i| trace[i].is_motion()).collect()
     };
     if !after {
         motions.reverse();
     }
-    motions
+    let runs = runs(trace, &motions);
+    if after { runs.into_iter().take(count).collect() } else { runs[runs.len().saturating_sub(count)..].to_vec() }
 }
 
 /// What is wrong with `motion` as `step`, measured from the handling pose `at`.
-fn step_problem(motion: &TraceEntry, step: &MotionStep, at: &Pose, tolerance_m: f64) -> Option<String> {
-    let end = &motion.tool_after;
+fn step_problem(trace: &[TraceEntry], run: &Run, step: &MotionStep, at: &Pose, tolerance_m: f64) -> Option<String> {
+    let end = run.end(trace);
     let [dx, dy, dz] = step.end_offset_m;
     let want = [at.x + dx, at.y + dy, step.end_z_m.unwrap_or(at.z + dz)];
     let got = [end.x, end.y, end.z];
@@ -79,7 +83,7 @@ fn step_problem(motion: &TraceEntry, step: &MotionStep, at: &Pose, tolerance_m: 
             got[0], got[1], got[2], want[0], want[1], want[2]
         ));
     }
-    if step.straight && !motion.is_one_straight_line() {
+    if step.straight && !run.is_one_straight_line(trace) {
         return Some("was not one straight line".into());
     }
     let tilt = end.rotation_angle_to(at).to_degrees();
