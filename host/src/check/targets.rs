@@ -1,9 +1,9 @@
 //! Targets a structure can be built to: no two overlap, none lies inside a table or an
 //! obstacle (or sinks into the floor), and each rests on something when it is laid,
 //! with its centre over what it rests on: the floor, a table or an obstacle's top, or
-//! another target's. (The person's targets count as laid; a target held up only by a
-//! later one is not looked for.) A task author's slip
-//! here makes a task no program can meet.
+//! another target's. A task author's slip here makes a task no program can meet. (The
+//! person's targets count as laid; a target held up only by a later one is not looked
+//! for.)
 
 use super::Finding;
 use crate::geometry::{Pose, Transform, Vec3};
