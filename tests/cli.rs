@@ -301,6 +301,23 @@ fn check_finds_what_blocks_the_scene_before_any_program_runs() {
 }
 
 #[test]
+fn check_finds_a_condition_that_asks_for_a_height_outside_the_workspace() {
+    // Task 9 with its carrying pose 2.5 m high: the workspace ends at 1.8 m.
+    let text = std::fs::read_to_string(crate::common::root().join("tasks/09-wall-slabs.toml"))
+        .unwrap()
+        .replace("../robots/", &format!("{}/", crate::common::root().join("robots").display()))
+        .replacen("ahead_m = 0.45, z_m = 0.8", "ahead_m = 0.45, z_m = 2.5", 1);
+    assert!(text.contains("z_m = 2.5"), "the carrying pose is in task 9");
+    let output = mortar(&["check", &write(&scratch("check-heights"), "task.toml", &text)]);
+    let report = stdout(&output);
+    assert_eq!(output.status.code(), Some(1), "{report}");
+    assert!(
+        report.contains("condition carrying-pose: asks for the tool at 2.5 m high, outside the workspace's 0 to 1.8 m"),
+        "{report}"
+    );
+}
+
+#[test]
 fn the_suite_runs_every_reference_program_and_all_meet_their_task() {
     let output = mortar(&["suite", &crate::common::root().join("tasks").display().to_string()]);
     assert_eq!(output.status.code(), Some(0), "{}{}", stdout(&output), stderr(&output));

@@ -117,10 +117,41 @@ pub fn check(task: &Task) -> Vec<Finding> {
             }
         }
     }
+    for (id, z) in tool_heights(task) {
+        if let Some(workspace) = &task.file.workspace
+            && !(workspace.min[2]..=workspace.max[2]).contains(&z)
+        {
+            add(
+                format!("condition {id}"),
+                format!(
+                    "asks for the tool at {z} m high, outside the workspace's {} to {} m: no program can meet it",
+                    workspace.min[2], workspace.max[2]
+                ),
+            );
+        }
+    }
     for finding in targets::problems(task, &world) {
         add(finding.subject, finding.problem);
     }
     findings
+}
+
+/// The heights a condition asks the tool to reach, by the condition's id: a climb's
+/// top, a motion step's end, a carrying pose.
+fn tool_heights(task: &Task) -> Vec<(&str, f64)> {
+    let mut heights = Vec::new();
+    for condition in &task.file.conditions {
+        let id = condition.id.as_str();
+        match &condition.check {
+            ConditionCheck::SafeApproachRetreat { up_to_z_m: Some(z), .. } => heights.push((id, *z)),
+            ConditionCheck::CarryingPoseBefore { z_m, .. } => heights.push((id, *z_m)),
+            ConditionCheck::MotionSteps { steps, .. } => {
+                heights.extend(steps.iter().filter_map(|s| s.end_z_m).map(|z| (id, z)))
+            }
+            _ => {}
+        }
+    }
+    heights
 }
 
 /// Whether two pieces share more than a touching face (1 mm).
