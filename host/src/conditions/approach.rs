@@ -8,7 +8,7 @@ use crate::cell::Cell;
 use crate::cell::trace::{Effect, TraceEntry};
 use crate::geometry::{Pose, Vec3};
 
-use super::{ConditionOutcome, handling_events, summarize};
+use super::{ConditionOutcome, handling_events, summarize, tool_points};
 use crate::task::HandlingEvents;
 
 /// What a safe approach keeps to (see `ConditionCheck::SafeApproachRetreat`).
@@ -65,10 +65,7 @@ impl Tube {
 
     /// Whether a motion stays within the fitting room around the bottom all along.
     fn fitting(&self, cell: &Cell, motion: &TraceEntry) -> bool {
-        let near = |point: Vec3| point.distance(self.bottom) <= self.fitting_m;
-        self.fitting_m > 0.0
-            && [motion.tool_before, motion.tool_after].iter().all(|pose| near(pose.position().to_vec()))
-            && motion.path.iter().all(|config| near(cell.robot.tool_pose_at(config).position().to_vec()))
+        self.fitting_m > 0.0 && tool_points(cell, motion).all(|point| point.distance(self.bottom) <= self.fitting_m)
     }
 
     fn at_top(&self, point: Vec3) -> bool {
@@ -271,11 +268,7 @@ fn keeps_to(cell: &Cell, motion: &TraceEntry, tube: &Tube) -> Kept {
     if motion.is_one_straight_line() {
         return Kept::Inside;
     }
-    let tool_at = |config| cell.robot.tool_pose_at(config).position().to_vec();
-    let farthest = motion
-        .path
-        .iter()
-        .map(tool_at)
+    let farthest = tool_points(cell, motion)
         .filter(|&point| !tube.contains(point))
         .max_by(|a, b| tube.off_by(*a).total_cmp(&tube.off_by(*b)));
     farthest.map_or(Kept::Inside, Kept::LeftBetween)

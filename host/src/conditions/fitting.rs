@@ -1,7 +1,7 @@
 //! Checkers of how pieces are fitted in: the drawing-out movement and the alternation of
 //! sides.
 
-use super::{ConditionOutcome, handling_events, over_events, summarize};
+use super::{ConditionOutcome, handling_events, over_events, summarize, tool_points};
 use crate::cell::Cell;
 use crate::cell::trace::{Effect, TraceEntry};
 use crate::geometry::Vec3;
@@ -35,22 +35,21 @@ pub fn drawing_out(task: &TaskFile, cell: &Cell, min_m: f64, max_m: f64) -> Cond
         // Motions at the place keep near its height; the arrival comes from above.
         let near =
             |p: &Vec3| (p.z - place.z).abs() <= AT_PLACE_HEIGHT_M && (*p - place).truncate().length() <= AT_PLACE_M;
-        let points_of = |entry: &TraceEntry| -> Vec<Vec3> {
-            let mut points = vec![entry.tool_before.position().to_vec(), entry.tool_after.position().to_vec()];
-            if !entry.is_one_straight_line() {
-                points.extend(entry.path.iter().map(|c| cell.robot.tool_pose_at(c).position().to_vec()));
+        // The motions near the place, nearest the release first, and the one before them;
+        // of them, those after the tool first stood at the place are the drawing-out (a
+        // waypoint just above the place on the way down is part of the approach).
+        let mut motions = trace[..index].iter().rev().filter(|e| e.is_motion());
+        let mut walked: Vec<&TraceEntry> = Vec::new();
+        for motion in motions.by_ref() {
+            walked.push(motion);
+            if !tool_points(cell, motion).all(|p| near(&p)) {
+                break;
             }
-            points
-        };
-        // The motions near the place, nearest the release first; of them, those after the
-        // tool first stood at the place are the drawing-out (a waypoint just above the
-        // place on the way down is part of the approach).
-        let motions: Vec<&TraceEntry> = trace[..index].iter().rev().filter(|e| e.is_motion()).collect();
-        let near_place = motions.iter().take_while(|e| points_of(e).iter().all(near)).count();
+        }
         let at_place = |e: &&TraceEntry| e.tool_after.position().to_vec().distance(place) <= SAME_POINT_M;
-        let arrival = (0..=near_place).rev().find(|&k| motions.get(k).is_some_and(at_place) && k > 0);
-        let fitting: &[&TraceEntry] = arrival.map_or(&[], |k| &motions[..k]);
-        let points: Vec<Vec3> = fitting.iter().flat_map(|e| points_of(e)).collect();
+        let arrival = (1..walked.len()).rev().find(|&k| at_place(&walked[k]));
+        let fitting: &[&TraceEntry] = arrival.map_or(&[], |k| &walked[..k]);
+        let points: Vec<Vec3> = fitting.iter().flat_map(|e| tool_points(cell, e)).collect();
         let out = points.iter().copied().max_by(|a, b| a.distance(place).total_cmp(&b.distance(place)));
         let Some(out) = out else {
             first = first.or(Some(index));

@@ -278,6 +278,18 @@ fn no_collisions(trace: &[TraceEntry]) -> ConditionOutcome {
 }
 
 /// The grasps and releases of the trace, with their trace index and tool pose.
+/// Where the tool went in `motion`: its two ends and, for a motion that is not one
+/// straight line (a joint move, a Cartesian path of several segments), the tool at every
+/// configuration the policy swept. A check of a convex region (a tube, a ball) needs no
+/// more: a straight line between two points inside stays inside.
+fn tool_points<'a>(cell: &'a Cell, motion: &'a TraceEntry) -> impl Iterator<Item = crate::geometry::Vec3> + 'a {
+    let swept: &[crate::robot::Configuration] = if motion.is_one_straight_line() { &[] } else { &motion.path };
+    [motion.tool_before, motion.tool_after]
+        .into_iter()
+        .map(|pose| pose.position().to_vec())
+        .chain(swept.iter().map(|config| cell.robot.tool_pose_at(config).position().to_vec()))
+}
+
 fn handling_events(trace: &[TraceEntry]) -> impl Iterator<Item = (usize, &'static str, &str, Pose)> {
     trace.iter().enumerate().filter_map(|(i, e)| match &e.effect {
         Some(Effect::Grasped { object }) => Some((i, "grasp", object.as_str(), e.tool_after)),
